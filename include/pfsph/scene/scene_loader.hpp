@@ -1,0 +1,522 @@
+#pragma once
+
+//! \file scene_loader.hpp
+//! Reads and validates scene files (JSON, SI units, string ids for every model).
+//!
+//! `load_scene( path )` reads a file, `parse_scene( json, source_name )` an already parsed
+//! document. Both check everything and throw `pfsph::SceneError` naming the file, the field
+//! and what was expected; a scene they return can be generated and run without further checks.
+//! Unknown keys and duplicate keys are errors; `//` and `/* */` comments are allowed in files.
+//! The schema is documented field by field in scene_spec.hpp and docs (scene files).
+
+#include "pfsph/scene/generate.hpp"
+#include "pfsph/scene/json_fields.hpp"
+#include "pfsph/scene/scene_spec.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace pfsph
+{
+namespace scene
+{
+
+//! Largest number of particles one block may create (indices are 32-bit in the library).
+constexpr double max_block_particles = 2147483647.0;
+
+//! Reads the fields `min` and `max` of `reader` as a box, max > min componentwise.
+inline BoxSpec read_box_fields( const ObjectReader& reader, int dim )
+{
+    BoxSpec box;
+    box.min = reader.vector( "min", dim );
+    box.max = reader.vector( "max", dim );
+    for ( int d = 0; d < dim; ++d )
+        if ( !( box.max[d] > box.min[d] ) )
+            throw_field_error( reader.source(),
+                               reader.child_path( "max" ) + "[" + std::to_string( d ) + "]",
+                               "expected a number > min[" + std::to_string( d ) +
+                                   "] = " + format_number( box.min[d] ) + ", got " +
+                                   format_number( box.max[d] ) );
+    return box;
+}
+
+//! Reads the object `key` of `parent` as a box `{ "min": [...], "max": [...] }`.
+inline BoxSpec read_box( const ObjectReader& parent, const std::string& key, int dim )
+{
+    ObjectReader reader( parent.get( key, "an object { \"min\": [...], \"max\": [...] }" ),
+                         parent.child_path( key ), parent.source(), { "min", "max" } );
+    return read_box_fields( reader, dim );
+}
+
+//! Resolves the phase name at `reader[key]`; throws for unknown names or the wrong kind.
+inline int read_phase( const SceneSpec& spec, const ObjectReader& reader, bool want_fluid )
+{
+    std::string name = reader.string( "phase" );
+    int index = spec.phase_index( name );
+    if ( index < 0 )
+    {
+        std::string list;
+        for ( const PhaseSpec& phase : spec.phases )
+            list += ( list.empty() ? "" : ", " ) + phase.name;
+        reader.fail( "phase", "unknown phase \"" + name + "\" (phases are: " + list + ")" );
+    }
+    if ( spec.phases[index].is_fluid() != want_fluid )
+        reader.fail( "phase", "expected a " + std::string( want_fluid ? "fluid" : "solid" ) +
+                                  " phase, got \"" + name + "\", a " + spec.phases[index].kind +
+                                  " phase" );
+    return index;
+}
+
+//! Name of the single shape key among `shapes` that `reader` holds; throws unless exactly one.
+inline std::string read_shape( const ObjectReader& reader,
+                               std::initializer_list<const char*> shapes )
+{
+    std::string found;
+    std::string list;
+    int count = 0;
+    for ( const char* shape : shapes )
+    {
+        list += std::string( list.empty() ? "" : ", " ) + "\"" + shape + "\"";
+        if ( reader.has( shape ) )
+        {
+            found = shape;
+            ++count;
+        }
+    }
+    if ( count != 1 )
+        throw_field_error( reader.source(), reader.path(),
+                           "expected exactly one shape key out of " + list + ", got " +
+                               std::to_string( count ) );
+    return found;
+}
+
+inline void read_phases( SceneSpec& spec, const ObjectReader& root )
+{
+    const nlohmann::json& phases = root.array( "phases" );
+    if ( phases.empty() )
+        root.fail( "phases", "expected at least one phase, got []" );
+    for ( std::size_t p = 0; p < phases.size(); ++p )
+    {
+        ObjectReader reader( phases[p], "phases[" + std::to_string( p ) + "]", root.source(),
+                             { "name", "kind", "rest_density" } );
+        PhaseSpec phase;
+        phase.name = reader.string( "name" );
+        for ( char c : phase.name )
+            if ( !( std::isalnum( static_cast<unsigned char>( c ) ) || c == '_' ) )
+                reader.fail( "name", "expected letters, digits and '_' only, got \"" +
+                                         phase.name + "\"" );
+        if ( spec.phase_index( phase.name ) >= 0 )
+            reader.fail( "name", "expected a unique phase name, got \"" + phase.name +
+                                     "\" a second time" );
+        if ( !reader.has( "kind" ) )
+            reader.fail( "kind", "required field missing: expected \"fluid\" | \"solid\"" );
+        phase.kind = reader.choice( "kind", { "fluid", "solid" }, "" );
+        phase.rest_density = phase.is_fluid() ? reader.number( "rest_density", positive() )
+                                              : reader.number( "rest_density", positive(), 0.0 );
+        spec.phases.push_back( phase );
+    }
+}
+
+inline void read_interaction( SceneSpec& spec, const ObjectReader& root )
+{
+    const std::size_t n = spec.phases.size();
+    spec.interaction.coefficients.assign( n * n, 0.0 );
+    spec.interaction.k = spec.dim == 2 ? 1.63 : 1.4;
+    if ( !root.has( "interaction" ) )
+        return;
+    ObjectReader reader( root.get( "interaction", "an object" ), "interaction", root.source(),
+                         { "force", "k", "evaluation", "coefficients", "filter" } );
+    InteractionSpec& interaction = spec.interaction;
+    if ( !reader.has( "force" ) )
+        reader.fail( "force", "required field missing: expected \"none\" | \"cosine\" | \"akinci\"" );
+    interaction.force = reader.choice( "force", { "none", "cosine", "akinci" }, "none" );
+    interaction.k = reader.number( "k", greater_than( 1.0 ), interaction.k );
+    interaction.evaluation =
+        reader.choice( "evaluation", { "per_iteration", "once_per_step" }, "per_iteration" );
+
+    if ( reader.has( "coefficients" ) )
+    {
+        ObjectReader pairs( reader.get( "coefficients", "an object" ),
+                            reader.child_path( "coefficients" ), root.source(), AnyKeys{} );
+        std::vector<std::string> given( n * n );
+        for ( const auto& item : pairs.json().items() )
+        {
+            const std::string& key = item.key();
+            std::size_t dash = key.find( '-' );
+            int a = dash == std::string::npos ? -1 : spec.phase_index( key.substr( 0, dash ) );
+            int b = dash == std::string::npos ? -1 : spec.phase_index( key.substr( dash + 1 ) );
+            if ( a < 0 || b < 0 )
+            {
+                std::string list;
+                for ( const PhaseSpec& phase : spec.phases )
+                    list += ( list.empty() ? "" : ", " ) + phase.name;
+                pairs.fail( key, "expected a key \"<phase>-<phase>\" naming two phases (phases "
+                                 "are: " + list + ")" );
+            }
+            double c = pairs.number( key, non_negative() );
+            std::size_t ab = a * n + b;
+            std::size_t ba = b * n + a;
+            if ( !given[ab].empty() && interaction.coefficients[ab] != c )
+                pairs.fail( key, "expected the same value as \"" + given[ab] + "\" = " +
+                                     format_number( interaction.coefficients[ab] ) +
+                                     " (the coefficient matrix is symmetric), got " +
+                                     format_number( c ) );
+            interaction.coefficients[ab] = interaction.coefficients[ba] = c;
+            given[ab] = given[ba] = key;
+        }
+    }
+
+    if ( reader.has( "filter" ) )
+    {
+        ObjectReader filter( reader.get( "filter", "an object" ), reader.child_path( "filter" ),
+                             root.source(), { "enabled", "eta", "s_min" } );
+        interaction.filter.enabled = filter.boolean( "enabled", true );
+        interaction.filter.eta = filter.number( "eta", interval( 0.0, 1.0, true, true ), 0.2 );
+        interaction.filter.s_min = filter.number( "s_min", interval( 0.0, 1.0, false, true ), 0.5 );
+    }
+}
+
+inline void check_inside_domain( const SceneSpec& spec, const ObjectReader& block,
+                                 const FluidBlockSpec& fluid )
+{
+    const std::string why = " (fluid blocks must lie inside the domain)";
+    for ( int d = 0; d < spec.dim; ++d )
+    {
+        const std::string axis = "[" + std::to_string( d ) + "]";
+        const double tol = 1e-9 * ( spec.domain.max[d] - spec.domain.min[d] );
+        double lo = fluid.shape == "box" ? fluid.box.min[d] : fluid.center[d] - fluid.radius;
+        double hi = fluid.shape == "box" ? fluid.box.max[d] : fluid.center[d] + fluid.radius;
+        std::string field = fluid.shape == "box" ? "box.min" + axis : "sphere";
+        if ( lo < spec.domain.min[d] - tol )
+            throw_field_error( block.source(), block.child_path( field ),
+                               "expected " + std::string( fluid.shape == "box" ? "min" :
+                                                          "center - radius" ) +
+                                   axis + " >= domain.min" + axis + " = " +
+                                   format_number( spec.domain.min[d] ) + why + ", got " +
+                                   format_number( lo ) );
+        field = fluid.shape == "box" ? "box.max" + axis : "sphere";
+        if ( hi > spec.domain.max[d] + tol )
+            throw_field_error( block.source(), block.child_path( field ),
+                               "expected " + std::string( fluid.shape == "box" ? "max" :
+                                                          "center + radius" ) +
+                                   axis + " <= domain.max" + axis + " = " +
+                                   format_number( spec.domain.max[d] ) + why + ", got " +
+                                   format_number( hi ) );
+    }
+}
+
+inline void read_fluid_blocks( SceneSpec& spec, const ObjectReader& root )
+{
+    const nlohmann::json& blocks = root.array( "fluid_blocks" );
+    if ( blocks.empty() )
+        root.fail( "fluid_blocks", "no fluid particles: expected at least one fluid block" );
+    for ( std::size_t b = 0; b < blocks.size(); ++b )
+    {
+        ObjectReader reader( blocks[b], "fluid_blocks[" + std::to_string( b ) + "]",
+                             root.source(), { "phase", "box", "sphere", "velocity" } );
+        FluidBlockSpec block;
+        block.phase = read_phase( spec, reader, true );
+        block.shape = read_shape( reader, { "box", "sphere" } );
+        if ( block.shape == "box" )
+            block.box = read_box( reader, "box", spec.dim );
+        else
+        {
+            ObjectReader sphere( reader.get( "sphere", "an object" ), reader.child_path( "sphere" ),
+                                 root.source(), { "center", "radius" } );
+            block.center = sphere.vector( "center", spec.dim );
+            block.radius = sphere.number( "radius", positive() );
+        }
+        block.velocity = reader.vector( "velocity", spec.dim, any_number(),
+                                        std::vector<double>( spec.dim, 0.0 ) );
+        check_inside_domain( spec, reader, block );
+
+        const Lattice lattice = fluid_lattice( spec );
+        IndexRange bound = block.shape == "box" ?
+                               cells_inside_box( lattice, block.box ) :
+                               cells_around_sphere( lattice, block.center, block.radius );
+        double estimate = 1.0;
+        for ( int d = 0; d < spec.dim; ++d )
+            estimate *= static_cast<double>( bound.extent( d ) );
+        if ( estimate > max_block_particles )
+            throw_field_error( root.source(), reader.path(),
+                               "expected at most 2^31-1 particles per block, got about " +
+                                   format_number( estimate ) +
+                                   " (particle_spacing too small for this block?)" );
+        std::size_t count = 0;
+        for_each_fluid_block_point( spec, block,
+                                    [&]( const std::array<std::int64_t, 3>&, const double* )
+                                    { ++count; } );
+        if ( count == 0 )
+            throw_field_error( root.source(), reader.path(),
+                               "no fluid particles: the block holds no lattice cell at "
+                               "particle_spacing " +
+                                   format_number( spec.particle_spacing ) );
+        spec.fluid_blocks.push_back( block );
+    }
+}
+
+inline void read_solid_blocks( SceneSpec& spec, const ObjectReader& root )
+{
+    if ( !root.has( "solid_blocks" ) )
+        return;
+    const nlohmann::json& blocks = root.array( "solid_blocks" );
+    const double dx = spec.particle_spacing;
+    for ( std::size_t b = 0; b < blocks.size(); ++b )
+    {
+        ObjectReader reader( blocks[b], "solid_blocks[" + std::to_string( b ) + "]",
+                             root.source(), { "phase", "container", "box", "sphere_shell" } );
+        SolidBlockSpec block;
+        block.phase = read_phase( spec, reader, false );
+        block.shape = read_shape( reader, { "container", "box", "sphere_shell" } );
+        double estimate = 1.0;
+        if ( block.shape == "container" )
+        {
+            ObjectReader shape( reader.get( "container", "an object" ),
+                                reader.child_path( "container" ), root.source(),
+                                { "min", "max", "layers", "open_top" } );
+            block.box = read_box_fields( shape, spec.dim );
+            block.layers = shape.integer( "layers", 1, 1000, 3 );
+            block.open_top = shape.boolean( "open_top", true );
+            for ( int d = 0; d < spec.dim; ++d )
+            {
+                double cells = ( block.box.max[d] - block.box.min[d] ) / dx;
+                if ( std::fabs( cells - std::round( cells ) ) > 1e-6 * std::max( 1.0, cells ) )
+                    shape.fail( "max[" + std::to_string( d ) + "]",
+                                "expected max - min a whole multiple of particle_spacing = " +
+                                    format_number( dx ) + " (walls sit on the lattice), got " +
+                                    format_number( cells ) + " cells" );
+                estimate *= cells + 2.0 * block.layers;
+            }
+        }
+        else if ( block.shape == "box" )
+        {
+            block.box = read_box( reader, "box", spec.dim );
+            for ( int d = 0; d < spec.dim; ++d )
+            {
+                double cells = static_cast<double>(
+                    whole_cells( block.box.max[d] - block.box.min[d], dx ) );
+                if ( cells < 1.0 )
+                    throw_field_error( root.source(), reader.child_path( "box" ),
+                                       "expected a box at least one particle_spacing wide "
+                                       "along axis " +
+                                           std::to_string( d ) + ", got " +
+                                           format_number( block.box.max[d] -
+                                                          block.box.min[d] ) );
+                estimate *= cells;
+            }
+        }
+        else
+        {
+            ObjectReader shape( reader.get( "sphere_shell", "an object" ),
+                                reader.child_path( "sphere_shell" ), root.source(),
+                                { "center", "radius", "layers" } );
+            block.center = shape.vector( "center", spec.dim );
+            block.radius = shape.number( "radius", positive() );
+            block.layers = shape.integer( "layers", 1, 1000, 3 );
+            for ( int d = 0; d < spec.dim; ++d )
+                estimate *= 2.0 * ( block.radius / dx + block.layers ) + 1.0;
+        }
+        if ( estimate > max_block_particles )
+            throw_field_error( root.source(), reader.path(),
+                               "expected at most 2^31-1 particles per block, got about " +
+                                   format_number( estimate ) );
+        spec.solid_blocks.push_back( block );
+    }
+}
+
+inline void read_time( SceneSpec& spec, const ObjectReader& root )
+{
+    ObjectReader reader( root.get( "time", "an object { \"end\": ... }" ), "time", root.source(),
+                         { "end", "cfl", "dt_max", "dt_min", "dt" } );
+    TimeSpec& time = spec.time;
+    time.end = reader.number( "end", positive() );
+    time.cfl = reader.number( "cfl", interval( 0.0, 1.0, false, true ), time.cfl );
+    time.dt_max = reader.number( "dt_max", positive(), time.dt_max );
+    time.dt_min = reader.number( "dt_min", positive(), std::min( time.dt_min, time.dt_max ) );
+    if ( !( time.dt_min <= time.dt_max ) )
+        reader.fail( "dt_min", "expected a number <= time.dt_max = " +
+                                   format_number( time.dt_max ) + ", got " +
+                                   format_number( time.dt_min ) );
+    if ( reader.has( "dt" ) )
+    {
+        NumberRule rule = interval( 0.0, time.end, false, true );
+        rule.expected = "a positive number <= time.end = " + format_number( time.end );
+        time.dt = reader.number( "dt", rule );
+    }
+}
+
+inline void read_models( SceneSpec& spec, const ObjectReader& root )
+{
+    if ( root.has( "solver" ) )
+    {
+        ObjectReader reader( root.get( "solver", "an object" ), "solver", root.source(),
+                             { "id", "density_tolerance", "min_iterations", "max_iterations",
+                               "warm_start" } );
+        SolverSpec& solver = spec.solver;
+        solver.id = reader.choice( "id", { "pcisph" }, solver.id );
+        solver.density_tolerance = reader.number(
+            "density_tolerance", interval( 0.0, 1.0, false, false ), solver.density_tolerance );
+        solver.min_iterations = reader.integer( "min_iterations", 1, 1000000, 2 );
+        solver.max_iterations =
+            reader.integer( "max_iterations", solver.min_iterations, 1000000,
+                            std::max( solver.min_iterations, solver.max_iterations ) );
+        solver.warm_start = reader.boolean( "warm_start", solver.warm_start );
+    }
+    if ( root.has( "viscosity" ) )
+    {
+        ObjectReader reader( root.get( "viscosity", "an object" ), "viscosity", root.source(),
+                             { "id", "nu", "boundary_nu" } );
+        if ( !reader.has( "id" ) )
+            reader.fail( "id", "required field missing: expected \"none\" | \"morris\"" );
+        spec.viscosity.id = reader.choice( "id", { "none", "morris" }, "none" );
+        spec.viscosity.nu = reader.number( "nu", non_negative(), 0.0 );
+        spec.viscosity.boundary_nu = reader.number( "boundary_nu", non_negative(), 0.0 );
+    }
+}
+
+inline void read_output( SceneSpec& spec, const ObjectReader& root )
+{
+    OutputSpec& output = spec.output;
+    output.directory = "out/" + spec.name;
+    output.interval = spec.time.end / 100.0;
+    output.png = spec.dim == 2;
+    if ( !root.has( "output" ) )
+        return;
+    ObjectReader reader( root.get( "output", "an object" ), "output", root.source(),
+                         { "directory", "interval", "vtk", "png", "csv", "image_width" } );
+    output.directory = reader.string( "directory", output.directory );
+    output.interval = reader.number( "interval", positive(), output.interval );
+    output.vtk = reader.boolean( "vtk", output.vtk );
+    output.png = reader.boolean( "png", output.png );
+    output.csv = reader.boolean( "csv", output.csv );
+    output.image_width = reader.integer( "image_width", 16, 16384, output.image_width );
+}
+
+} // namespace scene
+
+//! Validates a parsed scene document; `source_name` (a file name) prefixes every message.
+inline SceneSpec parse_scene( const nlohmann::json& document, const std::string& source_name )
+{
+    using namespace scene;
+    ObjectReader root( document, "", source_name,
+                       { "name", "description", "dim", "scalar", "domain", "particle_spacing",
+                         "kernel", "support_factor", "gravity", "time", "solver", "viscosity",
+                         "interaction", "phases", "fluid_blocks", "solid_blocks", "output" } );
+    SceneSpec spec;
+    spec.source = source_name;
+    spec.name = root.string( "name" );
+    spec.description = root.has( "description" ) ? root.string( "description" ) : "";
+    if ( !root.has( "dim" ) )
+        root.fail( "dim", "required field missing: expected 2 or 3" );
+    spec.dim = root.integer( "dim", 2, 3, 2 );
+    spec.scalar = root.choice( "scalar", { "float", "double" }, "double" );
+    spec.domain = read_box( root, "domain", spec.dim );
+    spec.particle_spacing = root.number( "particle_spacing", positive() );
+    spec.kernel = root.choice( "kernel", { "cubic_spline", "wendland_c2" }, "cubic_spline" );
+    spec.support_factor = root.number( "support_factor", greater_than( 1.0 ), 2.0 );
+    spec.gravity =
+        root.vector( "gravity", spec.dim, any_number(), std::vector<double>( spec.dim, 0.0 ) );
+    read_time( spec, root );
+    read_models( spec, root );
+    read_phases( spec, root );
+    read_interaction( spec, root );
+    read_fluid_blocks( spec, root );
+    read_solid_blocks( spec, root );
+    read_output( spec, root );
+    return spec;
+}
+
+namespace scene
+{
+
+//! Parses JSON text (comments allowed), rejecting duplicate keys; errors name `source_name`.
+inline nlohmann::json parse_json_text( const std::string& text, const std::string& source_name )
+{
+    struct Frame
+    {
+        bool array = false;
+        std::size_t index = 0;
+        std::string key;
+        std::set<std::string> keys;
+    };
+    std::vector<Frame> frames;
+    auto path_to = [&]( const std::string& key )
+    {
+        std::string path;
+        for ( std::size_t f = 0; f + 1 < frames.size(); ++f )
+            path += frames[f].array ? "[" + std::to_string( frames[f].index ) + "]" :
+                                      ( path.empty() ? "" : "." ) + frames[f].key;
+        return path + ( path.empty() ? "" : "." ) + key;
+    };
+    auto next_element = [&]()
+    {
+        if ( !frames.empty() && frames.back().array )
+            ++frames.back().index;
+    };
+    nlohmann::json::parser_callback_t callback =
+        [&]( int, nlohmann::json::parse_event_t event, nlohmann::json& parsed )
+    {
+        using event_t = nlohmann::json::parse_event_t;
+        switch ( event )
+        {
+        case event_t::object_start: frames.push_back( Frame{} ); break;
+        case event_t::array_start:
+            frames.push_back( Frame{} );
+            frames.back().array = true;
+            break;
+        case event_t::key:
+            frames.back().key = parsed.get<std::string>();
+            if ( !frames.back().keys.insert( frames.back().key ).second )
+                throw_field_error( source_name, path_to( frames.back().key ),
+                                   "duplicate key (each key may appear once per object)" );
+            break;
+        case event_t::object_end:
+        case event_t::array_end:
+            frames.pop_back();
+            next_element();
+            break;
+        case event_t::value: next_element(); break;
+        }
+        return true;
+    };
+    try
+    {
+        return nlohmann::json::parse( text, callback, true, true );
+    }
+    catch ( const nlohmann::json::exception& error )
+    {
+        // what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+        // (or "[json.exception.out_of_range.406] number overflow parsing '1e999'")
+        std::string message = error.what();
+        std::size_t start = message.find( "] " );
+        throw SceneError( source_name + ": malformed JSON: " +
+                          ( start == std::string::npos ? message : message.substr( start + 2 ) ) );
+    }
+}
+
+} // namespace scene
+
+//! Reads, parses and validates the scene file `path`.
+inline SceneSpec load_scene( const std::string& path )
+{
+    std::ifstream file( path, std::ios::binary );
+    if ( !file )
+        throw SceneError( path + ": cannot open scene file (" + std::strerror( errno ) + ")" );
+    std::ostringstream text;
+    text << file.rdbuf();
+    if ( file.bad() )
+        throw SceneError( path + ": cannot read scene file (" + std::strerror( errno ) + ")" );
+    return parse_scene( scene::parse_json_text( text.str(), path ), path );
+}
+
+} // namespace pfsph

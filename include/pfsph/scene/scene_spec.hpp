@@ -1,0 +1,179 @@
+#pragma once
+
+//! \file scene_spec.hpp
+//! The host-side description of a scene, as read from a scene file (scene_loader.hpp).
+//!
+//! Plain data only: no templates, no Kokkos. Every model choice is kept as the validated string
+//! id of the scene file; the runner turns these ids into template arguments once, in one flat
+//! `switch`, so the library core never sees them. All quantities are SI units.
+//!
+//! Conventions shared by every field:
+//! - a point or vector has exactly `dim` components;
+//! - the last axis is "up" (y in 2D, z in 3D): `open_top` of a container refers to it;
+//! - `h = support_factor * particle_spacing` is the SPH support radius (the symbol `h` of the
+//!   whole library), and `k * h` the enlarged radius of the interaction force.
+
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pfsph
+{
+
+//! A scene file that cannot be used. The message names the file, the JSON field path (for
+//! example `fluid_blocks[1].box.max[0]`) and what was expected.
+class SceneError : public std::runtime_error
+{
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+//! An axis-aligned box `[min, max]`, `dim` components each, `max > min` componentwise.
+struct BoxSpec
+{
+    std::vector<double> min;
+    std::vector<double> max;
+};
+
+//! One phase (material). Phases are referred to by index into `SceneSpec::phases`.
+struct PhaseSpec
+{
+    std::string name;          //!< unique; letters, digits and '_' only
+    std::string kind;          //!< "fluid" | "solid"
+    double rest_density = 0.0; //!< kg/m^dim; > 0 for fluids; 0 for a solid that gives none
+
+    bool is_fluid() const { return kind == "fluid"; }
+};
+
+//! Time integration: adaptive CFL step in [dt_min, dt_max] unless a fixed `dt` is requested.
+struct TimeSpec
+{
+    double end = 0.0;          //!< simulated time, > 0
+    double cfl = 0.4;          //!< Courant number, in (0, 1]
+    double dt_max = 1e-3;      //!< upper bound of the adaptive step
+    double dt_min = 1e-8;      //!< lower bound of the adaptive step, < dt_max
+    std::optional<double> dt;  //!< fixed step request; empty = adaptive
+};
+
+//! Pressure solver parameters.
+struct SolverSpec
+{
+    std::string id = "pcisph";       //!< "pcisph"
+    double density_tolerance = 0.01; //!< max relative density error, in (0, 1)
+    int min_iterations = 2;          //!< 1 <= min_iterations <= max_iterations
+    int max_iterations = 50;
+    bool warm_start = true;          //!< start pressures from the previous step's
+};
+
+//! Viscosity model.
+struct ViscositySpec
+{
+    std::string id = "none";  //!< "none" | "morris"
+    double nu = 0.0;          //!< kinematic viscosity of the fluid, m^2/s, >= 0
+    double boundary_nu = 0.0; //!< kinematic viscosity against solid particles, >= 0
+};
+
+//! Anisotropic filter of the interaction force (paper Section 3.3, Eqs. 7-12).
+struct FilterSpec
+{
+    bool enabled = false;
+    double eta = 0.2;   //!< blend towards the anisotropic transform, in [0, 1] (Eq. 11)
+    double s_min = 0.5; //!< eigenvalue clamp, in (0, 1] (Eq. 9)
+};
+
+//! Pairwise interaction force (paper Section 3, Eqs. 2-6). `force == "none"` when the scene
+//! file has no `interaction` block.
+struct InteractionSpec
+{
+    std::string force = "none";            //!< "none" | "cosine" | "akinci"
+    double k = 1.4;                        //!< enlarged radius factor, > 1
+    std::string evaluation = "per_iteration"; //!< "per_iteration" | "once_per_step"
+    //! Symmetric matrix over phases, row-major, `phases.size()^2` entries, all >= 0; pairs the
+    //! scene file does not name are 0. Read it through `SceneSpec::coefficient( a, b )`.
+    std::vector<double> coefficients;
+    FilterSpec filter;
+};
+
+//! A block of fluid particles: exactly one shape, `box` or `sphere` (a disc in 2D).
+struct FluidBlockSpec
+{
+    int phase = -1;                //!< index into `SceneSpec::phases`, a fluid phase
+    std::string shape;             //!< "box" | "sphere"
+    BoxSpec box;                   //!< shape "box"
+    std::vector<double> center;    //!< shape "sphere"
+    double radius = 0.0;           //!< shape "sphere", > 0
+    std::vector<double> velocity;  //!< initial velocity, `dim` components (zeros by default)
+};
+
+//! A block of solid (boundary) particles: exactly one shape.
+//! - "container": walls of `layers` particle layers around the interior `box`, corners filled,
+//!   the top (max of the last axis) left open if `open_top`;
+//! - "box": a filled solid box;
+//! - "sphere_shell": a shell of thickness `layers * particle_spacing` outside `radius`.
+struct SolidBlockSpec
+{
+    int phase = -1;              //!< index into `SceneSpec::phases`, any phase kind
+    std::string shape;           //!< "container" | "box" | "sphere_shell"
+    BoxSpec box;                 //!< "container" (interior) and "box"
+    int layers = 3;              //!< "container" and "sphere_shell", >= 1
+    bool open_top = true;        //!< "container"
+    std::vector<double> center;  //!< "sphere_shell"
+    double radius = 0.0;         //!< "sphere_shell", > 0
+};
+
+//! What the runner writes, and where.
+struct OutputSpec
+{
+    std::string directory; //!< default "out/<name>"
+    double interval = 0.0; //!< simulated time between frames, > 0; default end / 100
+    bool vtk = true;       //!< VTK XML snapshots with a .pvd series
+    bool png = true;       //!< PNG images (default true in 2D, false in 3D)
+    bool csv = true;       //!< diagnostics CSV
+    int image_width = 800; //!< PNG width in pixels, in [16, 16384]
+};
+
+//! A whole scene. Produced and fully validated by `parse_scene` / `load_scene`.
+struct SceneSpec
+{
+    std::string source;       //!< where it came from (file name), for messages
+    std::string name;
+    std::string description;  //!< optional free text
+    int dim = 2;              //!< 2 or 3
+    std::string scalar = "double"; //!< "float" | "double"
+    BoxSpec domain;           //!< region the fluid may occupy; solids may lie outside it
+    double particle_spacing = 0.0; //!< dx, > 0
+    std::string kernel = "cubic_spline"; //!< "cubic_spline" | "wendland_c2"
+    double support_factor = 2.0;   //!< h / dx, > 1
+    std::vector<double> gravity;   //!< `dim` components
+    TimeSpec time;
+    SolverSpec solver;
+    ViscositySpec viscosity;
+    InteractionSpec interaction;
+    std::vector<PhaseSpec> phases;
+    std::vector<FluidBlockSpec> fluid_blocks;
+    std::vector<SolidBlockSpec> solid_blocks;
+    OutputSpec output;
+
+    //! SPH support radius `h = support_factor * particle_spacing`.
+    double support_radius() const { return support_factor * particle_spacing; }
+
+    //! Interaction coefficient `c_ab` of phases `a` and `b` (indices), symmetric.
+    double coefficient( int a, int b ) const
+    {
+        return interaction.coefficients.at( static_cast<std::size_t>( a ) * phases.size() +
+                                            static_cast<std::size_t>( b ) );
+    }
+
+    //! Index of the phase called `phase_name`, or -1.
+    int phase_index( const std::string& phase_name ) const
+    {
+        for ( std::size_t p = 0; p < phases.size(); ++p )
+            if ( phases[p].name == phase_name )
+                return static_cast<int>( p );
+        return -1;
+    }
+};
+
+} // namespace pfsph

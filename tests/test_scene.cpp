@@ -1,0 +1,571 @@
+//! Tests of the scene layer: validation of scene files (every error names the file and the
+//! field) and particle generation (lattice counts), in 2D and 3D.
+
+#include "pfsph/scene/generate.hpp"
+#include "pfsph/scene/scene_loader.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace
+{
+
+using nlohmann::json;
+
+const std::string source = "scenes/test_case.json";
+
+//! A valid scene: a 10 x 5 (x 4) cell box of water in a closed-bottom container, dx = 0.1.
+json base_scene( int dim )
+{
+    json scene;
+    scene["name"] = "test_case";
+    scene["dim"] = dim;
+    scene["domain"] = dim == 2 ? json{ { "min", { 0.0, 0.0 } }, { "max", { 2.0, 1.0 } } }
+                               : json{ { "min", { 0.0, 0.0, 0.0 } }, { "max", { 2.0, 1.0, 1.0 } } };
+    scene["particle_spacing"] = 0.1;
+    scene["gravity"] = dim == 2 ? json{ 0.0, -9.81 } : json{ 0.0, 0.0, -9.81 };
+    scene["time"] = { { "end", 1.0 } };
+    scene["phases"] = json::array( { { { "name", "water" }, { "kind", "fluid" }, { "rest_density", 1000.0 } },
+                                     { { "name", "wall" }, { "kind", "solid" } } } );
+    json box_max = dim == 2 ? json{ 1.0, 0.5 } : json{ 1.0, 0.5, 0.4 };
+    json origin = dim == 2 ? json{ 0.0, 0.0 } : json{ 0.0, 0.0, 0.0 };
+    scene["fluid_blocks"] =
+        json::array( { { { "phase", "water" }, { "box", { { "min", origin }, { "max", box_max } } } } } );
+    scene["solid_blocks"] = json::array(
+        { { { "phase", "wall" },
+            { "container", { { "min", origin }, { "max", scene["domain"]["max"] }, { "layers", 2 } } } } } );
+    return scene;
+}
+
+//! Asserts that parsing `scene` fails with a message naming the file, `field` and `fragment`.
+void expect_error( const json& scene, const std::string& field, const std::string& fragment )
+{
+    try
+    {
+        pfsph::parse_scene( scene, source );
+        ADD_FAILURE() << "no SceneError for field " << field;
+    }
+    catch ( const pfsph::SceneError& error )
+    {
+        std::string message = error.what();
+        EXPECT_NE( message.find( source ), std::string::npos ) << message;
+        EXPECT_NE( message.find( "\"" + field + "\"" ), std::string::npos ) << message;
+        EXPECT_NE( message.find( fragment ), std::string::npos ) << message;
+    }
+}
+
+//! Writes `text` to a temporary file and returns its path.
+std::string write_temp( const std::string& name, const std::string& text )
+{
+    std::filesystem::path path = std::filesystem::temp_directory_path() / name;
+    std::ofstream( path ) << text;
+    return path.string();
+}
+
+class SceneTest : public ::testing::TestWithParam<int>
+{
+  protected:
+    int dim() const { return GetParam(); }
+    json vec( double x ) const { return json( std::vector<double>( dim(), x ) ); }
+};
+
+INSTANTIATE_TEST_SUITE_P( Dims, SceneTest, ::testing::Values( 2, 3 ),
+                          []( const auto& info ) { return std::to_string( info.param ) + "D"; } );
+
+// ---- valid scenes --------------------------------------------------------------------------
+
+TEST_P( SceneTest, BaseSceneParsesWithDefaults )
+{
+    pfsph::SceneSpec spec = pfsph::parse_scene( base_scene( dim() ), source );
+    EXPECT_EQ( spec.dim, dim() );
+    EXPECT_EQ( spec.source, source );
+    EXPECT_EQ( spec.scalar, "double" );
+    EXPECT_EQ( spec.kernel, "cubic_spline" );
+    EXPECT_DOUBLE_EQ( spec.support_radius(), 0.2 );
+    EXPECT_EQ( spec.solver.id, "pcisph" );
+    EXPECT_EQ( spec.viscosity.id, "none" );
+    EXPECT_EQ( spec.interaction.force, "none" );
+    EXPECT_DOUBLE_EQ( spec.interaction.k, dim() == 2 ? 1.63 : 1.4 );
+    EXPECT_FALSE( spec.interaction.filter.enabled );
+    EXPECT_FALSE( spec.time.dt.has_value() );
+    EXPECT_EQ( spec.output.directory, "out/test_case" );
+    EXPECT_DOUBLE_EQ( spec.output.interval, 0.01 );
+    EXPECT_EQ( spec.output.png, dim() == 2 );
+    ASSERT_EQ( spec.phases.size(), 2u );
+    EXPECT_TRUE( spec.phases[0].is_fluid() );
+    EXPECT_FALSE( spec.phases[1].is_fluid() );
+    EXPECT_EQ( spec.phase_index( "wall" ), 1 );
+    EXPECT_EQ( spec.fluid_blocks[0].velocity, std::vector<double>( dim(), 0.0 ) );
+}
+
+TEST_P( SceneTest, InteractionCoefficientsAreSymmetric )
+{
+    json scene = base_scene( dim() );
+    scene["phases"].push_back( { { "name", "oil" }, { "kind", "fluid" }, { "rest_density", 800 } } );
+    scene["interaction"] = { { "force", "cosine" },
+                             { "k", 1.5 },
+                             { "evaluation", "once_per_step" },
+                             { "coefficients", { { "water-water", 1.4e4 }, { "water-wall", 6e3 },
+                                                 { "wall-water", 6e3 }, { "oil-water", 1e3 } } },
+                             { "filter", { { "eta", 0.3 }, { "s_min", 0.4 } } } };
+    pfsph::SceneSpec spec = pfsph::parse_scene( scene, source );
+    EXPECT_EQ( spec.interaction.force, "cosine" );
+    EXPECT_EQ( spec.interaction.evaluation, "once_per_step" );
+    EXPECT_DOUBLE_EQ( spec.interaction.k, 1.5 );
+    EXPECT_TRUE( spec.interaction.filter.enabled );
+    EXPECT_DOUBLE_EQ( spec.interaction.filter.eta, 0.3 );
+    EXPECT_DOUBLE_EQ( spec.interaction.filter.s_min, 0.4 );
+    const int n = 3;
+    for ( int a = 0; a < n; ++a )
+        for ( int b = 0; b < n; ++b )
+            EXPECT_EQ( spec.coefficient( a, b ), spec.coefficient( b, a ) );
+    EXPECT_DOUBLE_EQ( spec.coefficient( 0, 0 ), 1.4e4 );
+    EXPECT_DOUBLE_EQ( spec.coefficient( 0, 1 ), 6e3 );
+    EXPECT_DOUBLE_EQ( spec.coefficient( 2, 0 ), 1e3 );
+    EXPECT_DOUBLE_EQ( spec.coefficient( 1, 1 ), 0.0 ); // missing pair
+    EXPECT_DOUBLE_EQ( spec.coefficient( 2, 1 ), 0.0 );
+}
+
+TEST( SceneFiles, RepositoryScenesLoadAndGenerate )
+{
+    std::filesystem::path dir = std::filesystem::path( __FILE__ ).parent_path().parent_path() / "scenes";
+    ASSERT_TRUE( std::filesystem::is_directory( dir ) ) << dir;
+    int files = 0;
+    for ( const auto& entry : std::filesystem::directory_iterator( dir ) )
+    {
+        if ( entry.path().extension() != ".json" )
+            continue;
+        ++files;
+        SCOPED_TRACE( entry.path().string() );
+        pfsph::SceneSpec spec = pfsph::load_scene( entry.path().string() );
+        pfsph::ParticleSet set = pfsph::generate_particles( spec );
+        EXPECT_GT( set.fluid_count(), 0u );
+        EXPECT_EQ( spec.name, entry.path().stem().string() );
+    }
+    EXPECT_GE( files, 4 );
+    // Martin & Moyce column a x 2a at dx = a/40, tank 200 x 120 cells, 3 layers, open top.
+    pfsph::SceneSpec dam = pfsph::load_scene( ( dir / "dam_break_2d.json" ).string() );
+    pfsph::ParticleSet set = pfsph::generate_particles( dam );
+    EXPECT_EQ( set.fluid_count(), 40u * 80u );
+    EXPECT_EQ( set.solid_count(), 206u * 123u - 200u * 120u );
+}
+
+// ---- validation errors ---------------------------------------------------------------------
+
+TEST( SceneErrors, MalformedJsonNamesFileLineAndColumn )
+{
+    std::string path = write_temp( "pfsph_malformed.json", "{\n  \"name\": \"x\",\n  \"dim\": 2,,\n}\n" );
+    try
+    {
+        pfsph::load_scene( path );
+        ADD_FAILURE() << "no SceneError";
+    }
+    catch ( const pfsph::SceneError& error )
+    {
+        std::string message = error.what();
+        EXPECT_NE( message.find( path ), std::string::npos ) << message;
+        EXPECT_NE( message.find( "line 3" ), std::string::npos ) << message;
+        EXPECT_NE( message.find( "column" ), std::string::npos ) << message;
+    }
+}
+
+TEST( SceneErrors, UnreadableFile )
+{
+    std::string path = "/nonexistent/pfsph/scene.json";
+    try
+    {
+        pfsph::load_scene( path );
+        ADD_FAILURE() << "no SceneError";
+    }
+    catch ( const pfsph::SceneError& error )
+    {
+        EXPECT_NE( std::string( error.what() ).find( path ), std::string::npos ) << error.what();
+    }
+}
+
+TEST( SceneErrors, DuplicateKeyIsRejected )
+{
+    std::string path = write_temp( "pfsph_duplicate.json",
+                                   base_scene( 2 ).dump().insert( 1, "\"dim\": 3, " ) );
+    try
+    {
+        pfsph::load_scene( path );
+        ADD_FAILURE() << "no SceneError";
+    }
+    catch ( const pfsph::SceneError& error )
+    {
+        std::string message = error.what();
+        EXPECT_NE( message.find( path ), std::string::npos ) << message;
+        EXPECT_NE( message.find( "\"dim\": duplicate key" ), std::string::npos ) << message;
+    }
+}
+
+TEST( SceneErrors, CommentsAreAllowedInFiles )
+{
+    std::string text = base_scene( 2 ).dump( 4 );
+    text.insert( 1, "\n    // a comment\n" );
+    EXPECT_NO_THROW( pfsph::load_scene( write_temp( "pfsph_comment.json", text ) ) );
+}
+
+TEST_P( SceneTest, NegativeSupportFactor )
+{
+    json scene = base_scene( dim() );
+    scene["support_factor"] = -1;
+    expect_error( scene, "support_factor", "expected a number > 1, got -1" );
+    scene["support_factor"] = 1.0;
+    expect_error( scene, "support_factor", "expected a number > 1" );
+}
+
+TEST_P( SceneTest, NoFluidParticles )
+{
+    json scene = base_scene( dim() );
+    scene["fluid_blocks"] = json::array();
+    expect_error( scene, "fluid_blocks", "no fluid particles" );
+    scene = base_scene( dim() );
+    scene["fluid_blocks"][0]["box"]["max"] = vec( 0.05 ); // smaller than one cell
+    expect_error( scene, "fluid_blocks[0]", "no fluid particles" );
+}
+
+TEST_P( SceneTest, FluidUnderSolidLeavesNoParticles )
+{
+    json scene = base_scene( dim() );
+    scene["solid_blocks"].push_back( { { "phase", "wall" },
+                                       { "box", { { "min", vec( 0.0 ) }, { "max", vec( 1.0 ) } } } } );
+    pfsph::SceneSpec spec = pfsph::parse_scene( scene, source );
+    try
+    {
+        pfsph::generate_particles( spec );
+        ADD_FAILURE() << "no SceneError";
+    }
+    catch ( const pfsph::SceneError& error )
+    {
+        std::string message = error.what();
+        EXPECT_NE( message.find( source ), std::string::npos ) << message;
+        EXPECT_NE( message.find( "no fluid particles" ), std::string::npos ) << message;
+    }
+}
+
+TEST_P( SceneTest, FluidOutsideDomain )
+{
+    json scene = base_scene( dim() );
+    scene["fluid_blocks"][0]["box"]["max"][0] = 2.5;
+    expect_error( scene, "fluid_blocks[0].box.max[0]", "inside the domain" );
+    scene = base_scene( dim() );
+    scene["fluid_blocks"][0]["box"]["min"][dim() - 1] = -0.1;
+    expect_error( scene, "fluid_blocks[0].box.min[" + std::to_string( dim() - 1 ) + "]",
+                  "inside the domain" );
+    scene = base_scene( dim() );
+    scene["fluid_blocks"][0] = { { "phase", "water" },
+                                 { "sphere", { { "center", vec( 0.5 ) }, { "radius", 0.6 } } } };
+    expect_error( scene, "fluid_blocks[0].sphere", "inside the domain" );
+}
+
+TEST_P( SceneTest, UnknownModelIds )
+{
+    json scene = base_scene( dim() );
+    scene["kernel"] = "gaussian";
+    expect_error( scene, "kernel", "expected one of \"cubic_spline\" | \"wendland_c2\"" );
+    scene = base_scene( dim() );
+    scene["solver"] = { { "id", "iisph" } };
+    expect_error( scene, "solver.id", "\"pcisph\", got \"iisph\"" );
+    scene = base_scene( dim() );
+    scene["viscosity"] = { { "id", "artificial" } };
+    expect_error( scene, "viscosity.id", "got \"artificial\"" );
+    scene = base_scene( dim() );
+    scene["interaction"] = { { "force", "lennard_jones" } };
+    expect_error( scene, "interaction.force", "\"cosine\"" );
+    scene = base_scene( dim() );
+    scene["scalar"] = "half";
+    expect_error( scene, "scalar", "\"float\" | \"double\"" );
+    scene = base_scene( dim() );
+    scene["phases"][1]["kind"] = "gas";
+    expect_error( scene, "phases[1].kind", "\"fluid\" | \"solid\"" );
+}
+
+TEST_P( SceneTest, UnknownKeys )
+{
+    json scene = base_scene( dim() );
+    scene["gravitiy"] = vec( 0.0 );
+    expect_error( scene, "gravitiy", "unknown key" );
+    scene = base_scene( dim() );
+    scene["time"]["ende"] = 2.0;
+    expect_error( scene, "time.ende", "unknown key" );
+    scene = base_scene( dim() );
+    scene["solid_blocks"][0]["container"]["layer"] = 3;
+    expect_error( scene, "solid_blocks[0].container.layer", "unknown key" );
+    scene = base_scene( dim() );
+    scene["interaction"] = { { "force", "cosine" }, { "filter", { { "etta", 0.2 } } } };
+    expect_error( scene, "interaction.filter.etta", "unknown key" );
+}
+
+TEST_P( SceneTest, WrongArrayLength )
+{
+    json scene = base_scene( dim() );
+    scene["gravity"] = json::array( { 0.0 } );
+    expect_error( scene, "gravity", "expected an array of " + std::to_string( dim() ) + " numbers" );
+    scene = base_scene( dim() );
+    scene["domain"]["min"] = vec( 0.0 );
+    scene["domain"]["min"].push_back( 0.0 );
+    expect_error( scene, "domain.min", "expected an array of" );
+    scene = base_scene( dim() );
+    scene["fluid_blocks"][0]["velocity"] = json::array( { 1.0, 2.0, 3.0, 4.0 } );
+    expect_error( scene, "fluid_blocks[0].velocity", "expected an array of" );
+}
+
+TEST_P( SceneTest, NumbersMustBeNumbers )
+{
+    json scene = base_scene( dim() );
+    scene["particle_spacing"] = "0.1";
+    expect_error( scene, "particle_spacing", "expected a positive number, got \"0.1\"" );
+    scene = base_scene( dim() );
+    scene["gravity"][0] = "nan";
+    expect_error( scene, "gravity[0]", "expected a number" );
+    scene = base_scene( dim() );
+    scene["time"]["end"] = std::numeric_limits<double>::infinity();
+    expect_error( scene, "time.end", "non-finite" );
+    scene = base_scene( dim() );
+    scene["time"]["end"] = std::nan( "" );
+    expect_error( scene, "time.end", "non-finite" );
+    scene = base_scene( dim() );
+    scene["particle_spacing"] = 0.0;
+    expect_error( scene, "particle_spacing", "expected a positive number, got 0" );
+}
+
+TEST_P( SceneTest, CoefficientMatrixErrors )
+{
+    json scene = base_scene( dim() );
+    scene["interaction"] = { { "force", "cosine" },
+                             { "coefficients", { { "water-wall", 6e3 }, { "wall-water", 5e3 } } } };
+    expect_error( scene, "interaction.coefficients.water-wall", "symmetric" );
+    scene["interaction"]["coefficients"] = { { "water-wall", -1.0 } };
+    expect_error( scene, "interaction.coefficients.water-wall", "expected a non-negative number" );
+    scene["interaction"]["coefficients"] = { { "water-oil", 1.0 } };
+    expect_error( scene, "interaction.coefficients.water-oil", "naming two phases" );
+    scene["interaction"]["coefficients"] = { { "water", 1.0 } };
+    expect_error( scene, "interaction.coefficients.water", "naming two phases" );
+}
+
+TEST_P( SceneTest, InteractionParameterRanges )
+{
+    json scene = base_scene( dim() );
+    scene["interaction"] = { { "force", "akinci" }, { "k", 1.0 } };
+    expect_error( scene, "interaction.k", "expected a number > 1, got 1" );
+    scene["interaction"] = { { "force", "akinci" }, { "k", 0.5 } };
+    expect_error( scene, "interaction.k", "expected a number > 1" );
+    scene["interaction"] = { { "force", "cosine" }, { "filter", { { "eta", 1.5 } } } };
+    expect_error( scene, "interaction.filter.eta", "expected a number in [0, 1], got 1.5" );
+    scene["interaction"]["filter"] = { { "eta", -0.1 } };
+    expect_error( scene, "interaction.filter.eta", "[0, 1]" );
+    scene["interaction"]["filter"] = { { "s_min", 0.0 } };
+    expect_error( scene, "interaction.filter.s_min", "(0, 1]" );
+    scene["interaction"] = { { "k", 1.4 } };
+    expect_error( scene, "interaction.force", "required field missing" );
+}
+
+TEST_P( SceneTest, PhaseErrors )
+{
+    json scene = base_scene( dim() );
+    scene["fluid_blocks"][0]["phase"] = "oil";
+    expect_error( scene, "fluid_blocks[0].phase", "unknown phase \"oil\" (phases are: water, wall)" );
+    scene = base_scene( dim() );
+    scene["solid_blocks"][0]["phase"] = "glass";
+    expect_error( scene, "solid_blocks[0].phase", "unknown phase \"glass\"" );
+    scene = base_scene( dim() );
+    scene["fluid_blocks"][0]["phase"] = "wall";
+    expect_error( scene, "fluid_blocks[0].phase", "expected a fluid phase" );
+    scene = base_scene( dim() );
+    scene["phases"][1]["name"] = "water";
+    expect_error( scene, "phases[1].name", "unique" );
+    scene = base_scene( dim() );
+    scene["phases"][0].erase( "rest_density" );
+    expect_error( scene, "phases[0].rest_density", "required field missing" );
+    scene = base_scene( dim() );
+    scene["phases"][0]["name"] = "salt-water";
+    expect_error( scene, "phases[0].name", "letters, digits and '_'" );
+}
+
+TEST_P( SceneTest, GeometryAndTimeErrors )
+{
+    json scene = base_scene( dim() );
+    scene["domain"]["max"][1] = 0.0;
+    expect_error( scene, "domain.max[1]", "expected a number > min[1] = 0" );
+    scene = base_scene( dim() );
+    scene["solid_blocks"][0]["container"]["max"][0] = 2.05;
+    expect_error( scene, "solid_blocks[0].container.max[0]", "whole multiple of particle_spacing" );
+    scene = base_scene( dim() );
+    scene["solid_blocks"][0]["box"] = { { "min", vec( 0.0 ) }, { "max", vec( 1.0 ) } };
+    expect_error( scene, "solid_blocks[0]", "exactly one shape key" );
+    scene = base_scene( dim() );
+    scene["time"] = { { "end", 1.0 }, { "dt_max", 1e-4 }, { "dt_min", 1e-3 } };
+    expect_error( scene, "time.dt_min", "<= time.dt_max" );
+    scene = base_scene( dim() );
+    scene["time"] = { { "end", 1.0 }, { "dt", 2.0 } };
+    expect_error( scene, "time.dt", "<= time.end" );
+    scene = base_scene( dim() );
+    scene["time"] = { { "cfl", 0.5 } };
+    expect_error( scene, "time.end", "required field missing" );
+    scene = base_scene( dim() );
+    scene["solver"] = { { "min_iterations", 10 }, { "max_iterations", 5 } };
+    expect_error( scene, "solver.max_iterations", "an integer in [10," );
+    scene = base_scene( dim() );
+    scene["solver"] = { { "density_tolerance", 1.0 } };
+    expect_error( scene, "solver.density_tolerance", "(0, 1)" );
+    scene = base_scene( dim() );
+    scene["dim"] = 4;
+    expect_error( scene, "dim", "expected an integer in [2, 3]" );
+    scene = base_scene( dim() );
+    scene["output"] = { { "image_width", 8 } };
+    expect_error( scene, "output.image_width", "[16, 16384]" );
+}
+
+// ---- particle generation -------------------------------------------------------------------
+
+TEST_P( SceneTest, BoxGivesOneParticlePerCell )
+{
+    pfsph::SceneSpec spec = pfsph::parse_scene( base_scene( dim() ), source );
+    pfsph::ParticleSet set = pfsph::generate_particles( spec );
+    const std::size_t expected = dim() == 2 ? 10u * 5u : 10u * 5u * 4u;
+    EXPECT_EQ( set.fluid_count(), expected );
+    EXPECT_EQ( set.fluid_positions.size(), expected * dim() );
+    EXPECT_EQ( set.fluid_velocities.size(), expected * dim() );
+    EXPECT_EQ( set.phase_counts[0], expected );
+    EXPECT_DOUBLE_EQ( set.particle_volume(), std::pow( 0.1, dim() ) );
+    // Centres at min + (i + 0.5) dx: the lowest particle sits half a cell from the corner.
+    for ( int d = 0; d < dim(); ++d )
+        EXPECT_NEAR( set.fluid_positions[d], 0.05, 1e-12 );
+    for ( std::size_t i = 0; i < set.fluid_count(); ++i )
+        for ( int d = 0; d < dim(); ++d )
+        {
+            double cell = set.fluid_positions[i * dim() + d] / 0.1 - 0.5;
+            EXPECT_NEAR( cell, std::round( cell ), 1e-9 );
+        }
+}
+
+TEST_P( SceneTest, ContainerLayerCountsAreExact )
+{
+    // Interior 20 x 10 (x 10) cells, 2 layers.
+    pfsph::SceneSpec spec = pfsph::parse_scene( base_scene( dim() ), source );
+    const std::size_t L = 2;
+    auto count = [&]( bool open_top )
+    {
+        spec.solid_blocks[0].open_top = open_top;
+        return pfsph::generate_particles( spec ).solid_count();
+    };
+    if ( dim() == 2 )
+    {
+        EXPECT_EQ( count( true ), ( 20 + 2 * L ) * ( 10 + L ) - 20 * 10 );
+        EXPECT_EQ( count( false ), ( 20 + 2 * L ) * ( 10 + 2 * L ) - 20 * 10 );
+    }
+    else
+    {
+        EXPECT_EQ( count( true ), ( 20 + 2 * L ) * ( 10 + 2 * L ) * ( 10 + L ) - 20 * 10 * 10 );
+        EXPECT_EQ( count( false ),
+                   ( 20 + 2 * L ) * ( 10 + 2 * L ) * ( 10 + 2 * L ) - 20 * 10 * 10 );
+    }
+    // Walls lie (l + 0.5) dx outside the planes: the outermost at -(L - 0.5) dx.
+    pfsph::ParticleSet set = pfsph::generate_particles( spec );
+    double lowest = 1e9;
+    for ( std::size_t i = 0; i < set.solid_count(); ++i )
+        lowest = std::min( lowest, set.solid_positions[i * dim()] );
+    EXPECT_NEAR( lowest, -( L - 0.5 ) * 0.1, 1e-12 );
+    EXPECT_EQ( set.phase_counts[1], set.solid_count() );
+    for ( int phase : set.solid_phase )
+        EXPECT_EQ( phase, 1 );
+}
+
+TEST_P( SceneTest, SphereCountMatchesVolume )
+{
+    json scene = base_scene( dim() );
+    scene["domain"]["max"] = vec( 1.0 );
+    scene["particle_spacing"] = 0.01;
+    scene["solid_blocks"] = json::array();
+    const double r = 0.3;
+    scene["fluid_blocks"][0] = { { "phase", "water" },
+                                 { "sphere", { { "center", vec( 0.5 ) }, { "radius", r } } },
+                                 { "velocity", vec( 2.0 ) } };
+    pfsph::ParticleSet set = pfsph::generate_particles( pfsph::parse_scene( scene, source ) );
+    const double pi = std::acos( -1.0 );
+    double expected = dim() == 2 ? pi * r * r / 1e-4 : 4.0 / 3.0 * pi * r * r * r / 1e-6;
+    EXPECT_NEAR( set.fluid_count() / expected, 1.0, 0.02 );
+    for ( std::size_t i = 0; i < set.fluid_count(); ++i )
+    {
+        double r2 = 0.0;
+        for ( int d = 0; d < dim(); ++d )
+            r2 += std::pow( set.fluid_positions[i * dim() + d] - 0.5, 2 );
+        EXPECT_LE( r2, r * r * ( 1 + 1e-9 ) );
+    }
+    for ( double v : set.fluid_velocities )
+        EXPECT_EQ( v, 2.0 );
+}
+
+TEST_P( SceneTest, OverlappingBlocksAreDeduplicated )
+{
+    json scene = base_scene( dim() );
+    json second = scene["fluid_blocks"][0];
+    second["box"]["min"][0] = 0.5; // overlaps the first box over half its cells
+    second["box"]["max"][0] = 1.5;
+    second["velocity"] = vec( 1.0 );
+    scene["fluid_blocks"].push_back( second );
+    pfsph::ParticleSet set = pfsph::generate_particles( pfsph::parse_scene( scene, source ) );
+    const std::size_t layer = dim() == 2 ? 5u : 5u * 4u; // cells per x column
+    EXPECT_EQ( set.fluid_count(), 15u * layer );
+    std::set<std::vector<long>> unique;
+    std::size_t moving = 0;
+    for ( std::size_t i = 0; i < set.fluid_count(); ++i )
+    {
+        std::vector<long> key;
+        for ( int d = 0; d < dim(); ++d )
+            key.push_back( std::lround( set.fluid_positions[i * dim() + d] / 0.1 - 0.5 ) );
+        unique.insert( key );
+        moving += set.fluid_velocities[i * dim()] == 1.0;
+    }
+    EXPECT_EQ( unique.size(), set.fluid_count() );
+    EXPECT_EQ( moving, 5u * layer ); // the first block keeps the overlap
+}
+
+TEST_P( SceneTest, SolidBoxRemovesCoveredFluid )
+{
+    json scene = base_scene( dim() );
+    json lo = vec( 0.0 );
+    json hi = vec( 1.0 );
+    hi[0] = 0.2; // covers the first two cell columns of the fluid box
+    scene["solid_blocks"].push_back( { { "phase", "wall" }, { "box", { { "min", lo }, { "max", hi } } } } );
+    pfsph::ParticleSet set = pfsph::generate_particles( pfsph::parse_scene( scene, source ) );
+    const std::size_t layer = dim() == 2 ? 5u : 5u * 4u;
+    EXPECT_EQ( set.fluid_count(), 8u * layer );
+    EXPECT_EQ( set.fluid_removed, 2u * layer );
+}
+
+TEST_P( SceneTest, SphereShellCountMatchesShellVolume )
+{
+    json scene = base_scene( dim() );
+    scene["particle_spacing"] = 0.01;
+    const double r = 0.2;
+    const int layers = 2;
+    scene["solid_blocks"] = json::array(
+        { { { "phase", "wall" },
+            { "sphere_shell", { { "center", vec( 0.5 ) }, { "radius", r }, { "layers", layers } } } } } );
+    pfsph::ParticleSet set = pfsph::generate_particles( pfsph::parse_scene( scene, source ) );
+    const double pi = std::acos( -1.0 );
+    const double R = r + layers * 0.01;
+    double expected = dim() == 2 ? pi * ( R * R - r * r ) / 1e-4
+                                 : 4.0 / 3.0 * pi * ( R * R * R - r * r * r ) / 1e-6;
+    EXPECT_NEAR( set.solid_count() / expected, 1.0, 0.05 );
+    for ( std::size_t i = 0; i < set.solid_count(); ++i )
+    {
+        double r2 = 0.0;
+        for ( int d = 0; d < dim(); ++d )
+            r2 += std::pow( set.solid_positions[i * dim() + d] - 0.5, 2 );
+        EXPECT_GE( std::sqrt( r2 ), r - 1e-12 );
+        EXPECT_LT( std::sqrt( r2 ), R );
+    }
+}
+
+} // namespace
