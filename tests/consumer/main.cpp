@@ -1,5 +1,7 @@
 // A program of a pfsph user: includes the library, starts Kokkos, prints the versions.
+#if __has_include( <pfsph/pfsph.hpp>)
 #include <pfsph/pfsph.hpp>
+#endif
 #include <pfsph/version.hpp>
 
 #include <Kokkos_Core.hpp>
