@@ -1,0 +1,68 @@
+#pragma once
+//! \file interaction_force.hpp
+//! Shapes f(r) of the pairwise interaction force (paper Eq. 3):
+//!   F_i^int = sum_j c_ij m_i m_j f(|x_ij|) x_ij / |x_ij|,   x_ij = x_i - x_j,
+//! so f > 0 pushes i away from j (repulsion) and f < 0 pulls it towards j (cohesion);
+//! f_ji = -f_ij holds by construction because the library's pair loop applies the shape.
+//! Every shape is dimensionless with f(0) = 1 and vanishes at the enlarged radius H = k h.
+//! A force model holds physics only; the solver owns the loop.
+
+#include <pfsph/core/compat.hpp>
+
+namespace pfsph
+{
+
+//! No interaction force: the solver skips the large-radius loop entirely.
+struct NoForce
+{
+    static constexpr bool enabled = false;
+    static constexpr const char* name = "none";
+    template <class Scalar>
+    KOKKOS_INLINE_FUNCTION static Scalar shape( Scalar, Scalar )
+    {
+        return Scalar( 0 );
+    }
+};
+
+//! The refined Tartakovsky-Meakin cosine force, paper Eq. (6): f(r) = cos(3 pi r / (2 H)).
+//! Repulsive for r < H/3, attractive for H/3 < r < H; non-zero at r -> 0, which keeps close
+//! neighbours apart (no clustering).
+//! \see A. Tartakovsky, P. Meakin, Phys. Rev. E 72 (2005); Yang et al., IEEE TVCG 23 (2017).
+struct CosineForce
+{
+    static constexpr bool enabled = true;
+    static constexpr const char* name = "cosine";
+    template <class Scalar>
+    KOKKOS_INLINE_FUNCTION static Scalar shape( Scalar r, Scalar H )
+    {
+        if ( !( r < H ) )
+            return Scalar( 0 );
+        return kmath::cos( Scalar( 1.5 ) * pi<Scalar> * r / H );
+    }
+};
+
+//! The cohesion spline of Akinci et al. 2013 with support H, scaled to be dimensionless:
+//!   C(r) = (H-r)^3 r^3              for H/2 < r <= H
+//!        = 2 (H-r)^3 r^3 - H^6/64   for 0 < r <= H/2
+//!   f(r) = -64 C(r) / H^6  (so f(0) = 1: repulsive near, attractive from r = H/2 on).
+//! \see N. Akinci, G. Akinci, M. Teschner, "Versatile surface tension and adhesion for SPH
+//!      fluids", ACM TOG 32 (2013).
+struct AkinciForce
+{
+    static constexpr bool enabled = true;
+    static constexpr const char* name = "akinci";
+    template <class Scalar>
+    KOKKOS_INLINE_FUNCTION static Scalar shape( Scalar r, Scalar H )
+    {
+        if ( !( r < H ) )
+            return Scalar( 0 );
+        const Scalar q = r / H;
+        const Scalar s = Scalar( 1 ) - q;
+        const Scalar c = s * s * s * q * q * q;
+        const Scalar spline =
+            q > Scalar( 0.5 ) ? c : Scalar( 2 ) * c - Scalar( 1 ) / Scalar( 64 );
+        return Scalar( -64 ) * spline;
+    }
+};
+
+} // namespace pfsph

@@ -1,0 +1,198 @@
+#pragma once
+//! \file cell_grid.hpp
+//! Uniform grid with a counting sort by cell (count, scan, scatter), as in Cabana's
+//! LinkedCellList. Cells are numbered lexicographically (x fastest), so the three cells
+//! x-1, x, x+1 of a row are one contiguous range of sorted particles: a neighbour query
+//! visits 3 (2D) or 9 (3D) ranges instead of 9 or 27 cells.
+
+#include <pfsph/core/vec.hpp>
+
+#include <stdexcept>
+#include <string>
+
+namespace pfsph
+{
+
+//! Geometry of the grid: value type, copied into kernels.
+template <int Dim, class Scalar>
+struct GridGeometry
+{
+    using vec_type = Vec<Dim, Scalar>;
+    vec_type lo;        //!< lower corner of the padded grid (one ghost cell below the region)
+    vec_type region_lo; //!< particles outside [region_lo, region_hi] fall into the sentinel bin
+    vec_type region_hi;
+    Scalar inv_cell;
+    int n[Dim];         //!< cells per axis including the ghost layer on both sides
+    int cells;          //!< total number of cells (the sentinel bin has index `cells`)
+
+    //! A grid over `[region_lo, region_hi]` with cells of edge >= `cell`, padded by one cell.
+    static GridGeometry make( const vec_type& rlo, const vec_type& rhi, Scalar cell )
+    {
+        if ( !( cell > Scalar( 0 ) ) )
+            throw std::invalid_argument( "pfsph::GridGeometry: cell size must be positive" );
+        GridGeometry g{};
+        g.region_lo = rlo;
+        g.region_hi = rhi;
+        g.inv_cell = Scalar( 1 ) / cell;
+        long long total = 1;
+        for ( int d = 0; d < Dim; ++d )
+        {
+            if ( !( rhi[d] >= rlo[d] ) )
+                throw std::invalid_argument( "pfsph::GridGeometry: empty region" );
+            g.lo[d] = rlo[d] - cell;
+            const long long inner =
+                static_cast<long long>( ( rhi[d] - rlo[d] ) * g.inv_cell ) + 1;
+            g.n[d] = static_cast<int>( inner + 2 );
+            total *= g.n[d];
+        }
+        if ( total > ( 1LL << 30 ) )
+            throw std::invalid_argument( "pfsph::GridGeometry: too many cells (" +
+                                         std::to_string( total ) +
+                                         "); enlarge the cell size or shrink the domain" );
+        g.cells = static_cast<int>( total );
+        return g;
+    }
+
+    KOKKOS_INLINE_FUNCTION bool inside( const vec_type& x ) const
+    {
+        for ( int d = 0; d < Dim; ++d )
+            if ( !( x[d] >= region_lo[d] && x[d] <= region_hi[d] ) )
+                return false;
+        return true;
+    }
+
+    //! Integer cell coordinates of a point inside the region (in [1, n-2] per axis).
+    KOKKOS_INLINE_FUNCTION void coords( const vec_type& x, int c[Dim] ) const
+    {
+        for ( int d = 0; d < Dim; ++d )
+        {
+            int k = static_cast<int>( ( x[d] - lo[d] ) * inv_cell );
+            c[d] = k < 1 ? 1 : ( k > n[d] - 2 ? n[d] - 2 : k );
+        }
+    }
+
+    KOKKOS_INLINE_FUNCTION int linear( const int c[Dim] ) const
+    {
+        return Dim == 2 ? c[0] + n[0] * c[1] : c[0] + n[0] * ( c[1] + n[1] * c[2] );
+    }
+
+    //! Cell index, or `cells` (the sentinel bin) for points outside the region or not finite.
+    KOKKOS_INLINE_FUNCTION int cell_of( const vec_type& x ) const
+    {
+        if ( !inside( x ) )
+            return cells;
+        int c[Dim];
+        coords( x, c );
+        return linear( c );
+    }
+
+    //! Calls `f(begin, end)` for each of the contiguous particle ranges of the 3^Dim cells
+    //! around the cell of `x`; `offsets` are the bin offsets of a sorted particle set.
+    template <class Offsets, class F>
+    KOKKOS_INLINE_FUNCTION void for_each_row( const vec_type& x, const Offsets& offsets,
+                                              F&& f ) const
+    {
+        int c[Dim];
+        coords( x, c );
+        if ( Dim == 2 )
+        {
+            for ( int dy = -1; dy <= 1; ++dy )
+            {
+                const int row = n[0] * ( c[1] + dy );
+                f( offsets( row + c[0] - 1 ), offsets( row + c[0] + 2 ) );
+            }
+        }
+        else
+        {
+            for ( int dz = -1; dz <= 1; ++dz )
+                for ( int dy = -1; dy <= 1; ++dy )
+                {
+                    const int row = n[0] * ( c[1] + dy + n[1] * ( c[2] + dz ) );
+                    f( offsets( row + c[0] - 1 ), offsets( row + c[0] + 2 ) );
+                }
+        }
+    }
+};
+
+//! Counting sort of a particle set by cell. After `bin`, `permutation(new) = old`,
+//! `offsets(c) .. offsets(c+1)` is the range of cell c in the new order, and particles past
+//! `inside_count()` lie outside the region (they are dropped by the caller).
+template <int Dim, class Scalar, class ExecutionSpace>
+class CellBinning
+{
+  public:
+    using execution_space = ExecutionSpace;
+    using memory_space = typename ExecutionSpace::memory_space;
+    using geometry_type = GridGeometry<Dim, Scalar>;
+    using index_view = Kokkos::View<int*, Kokkos::LayoutRight, memory_space>;
+
+    CellBinning() = default;
+    explicit CellBinning( const geometry_type& g )
+        : _geometry( g )
+        , _counts( "pfsph::CellBinning::counts", g.cells + 1 )
+        , _offsets( "pfsph::CellBinning::offsets", g.cells + 2 )
+    {
+    }
+
+    const geometry_type& geometry() const { return _geometry; }
+    const index_view& offsets() const { return _offsets; }
+    const index_view& permutation() const { return _permutation; }
+    int inside_count() const { return _inside; }
+
+    //! Bins `x(0 .. n-1)`; returns the number of particles inside the region.
+    template <class PositionView>
+    int bin( const execution_space& space, const PositionView& x, int n )
+    {
+        Kokkos::Profiling::pushRegion( "pfsph::CellBinning::bin" );
+        if ( static_cast<int>( _cell.extent( 0 ) ) < n )
+        {
+            _cell = index_view( "pfsph::CellBinning::cell", n );
+            _rank = index_view( "pfsph::CellBinning::rank", n );
+            _permutation = index_view( "pfsph::CellBinning::permutation", n );
+        }
+        const geometry_type g = _geometry;
+        auto counts = _counts;
+        auto offsets = _offsets;
+        auto cell = _cell;
+        auto rank = _rank;
+        auto perm = _permutation;
+        Kokkos::deep_copy( space, counts, 0 );
+        Kokkos::parallel_for(
+            "pfsph::CellBinning::count", Kokkos::RangePolicy<execution_space>( space, 0, n ),
+            KOKKOS_LAMBDA( const int i ) {
+                const int c = g.cell_of( x( i ) );
+                cell( i ) = c;
+                rank( i ) = pfsph::atomic_fetch_add( &counts( c ), 1 );
+            } );
+        const int bins = g.cells + 1;
+        Kokkos::parallel_scan(
+            "pfsph::CellBinning::scan", Kokkos::RangePolicy<execution_space>( space, 0, bins ),
+            KOKKOS_LAMBDA( const int c, int& sum, const bool final ) {
+                if ( final )
+                    offsets( c ) = sum;
+                sum += counts( c );
+                if ( final && c == bins - 1 )
+                    offsets( bins ) = sum;
+            } );
+        Kokkos::parallel_for(
+            "pfsph::CellBinning::scatter", Kokkos::RangePolicy<execution_space>( space, 0, n ),
+            KOKKOS_LAMBDA( const int i ) { perm( offsets( cell( i ) ) + rank( i ) ) = i; } );
+        int inside = 0;
+        auto sentinel = Kokkos::subview( offsets, g.cells );
+        Kokkos::deep_copy( inside, sentinel );
+        _inside = inside;
+        Kokkos::Profiling::popRegion();
+        return inside;
+    }
+
+  private:
+    geometry_type _geometry{};
+    index_view _counts;
+    index_view _offsets;
+    index_view _cell;
+    index_view _rank;
+    index_view _permutation;
+    int _inside = 0;
+};
+
+} // namespace pfsph

@@ -1,0 +1,138 @@
+#pragma once
+//! \file neighbour_list.hpp
+//! Per-particle neighbour lists for two radii, built from cell-sorted particles.
+//! Each row holds the neighbours within the small radius (h, SPH sums) at its front and the
+//! ones between h and the large radius (k*h, interaction force and covariance) at its back,
+//! so one build serves both radii. Rows have a fixed capacity; a build that overflows
+//! reports the size it needed and is repeated with that capacity.
+//! Layout: the execution space's preferred layout (rows contiguous on the host, columns
+//! contiguous on GPUs, so a warp reads one k-th neighbour of 32 particles at once).
+
+#include <pfsph/neighbours/cell_grid.hpp>
+
+namespace pfsph
+{
+
+//! Neighbour rows of one particle set against one other (fluid-fluid or fluid-solid).
+template <class ExecutionSpace>
+struct NeighbourRows
+{
+    using execution_space = ExecutionSpace;
+    using memory_space = typename ExecutionSpace::memory_space;
+    using layout = typename ExecutionSpace::array_layout;
+    using table_view = Kokkos::View<int**, layout, memory_space>;
+    using count_view = Kokkos::View<int*, Kokkos::LayoutRight, memory_space>;
+
+    table_view table;  //!< table(i, k): k-th neighbour of i
+    count_view near;   //!< neighbours within h at table(i, 0 .. near-1)
+    count_view far;    //!< neighbours in [h, k h) at table(i, capacity-far .. capacity-1)
+    int capacity = 0;
+
+    //! f(j) for every neighbour closer than h (at the positions of the last build).
+    template <class F>
+    KOKKOS_INLINE_FUNCTION void for_near( const int i, F&& f ) const
+    {
+        const int n = near( i );
+        for ( int k = 0; k < n; ++k )
+            f( table( i, k ) );
+    }
+
+    //! f(j) for every neighbour closer than the large radius.
+    template <class F>
+    KOKKOS_INLINE_FUNCTION void for_all( const int i, F&& f ) const
+    {
+        const int n = near( i );
+        for ( int k = 0; k < n; ++k )
+            f( table( i, k ) );
+        const int cap = static_cast<int>( table.extent( 1 ) );
+        for ( int k = cap - far( i ); k < cap; ++k )
+            f( table( i, k ) );
+    }
+
+    void allocate( int n, int cap )
+    {
+        capacity = cap;
+        table = table_view( Kokkos::view_alloc( Kokkos::WithoutInitializing,
+                                                "pfsph::NeighbourRows::table" ),
+                            n, cap );
+        near = count_view( "pfsph::NeighbourRows::near", n );
+        far = count_view( "pfsph::NeighbourRows::far", n );
+    }
+};
+
+//! Builds `rows` of the query points `xq(0..nq-1)` against the binned points `xs`
+//! (skipping j == i when `same_set`). Returns the largest row length found; if it exceeds
+//! the capacity the rows are incomplete and the caller must rebuild with more capacity.
+template <int Dim, class Scalar, class ExecutionSpace, class QueryView, class SourceView,
+          class Offsets>
+int build_neighbour_rows( const ExecutionSpace& space, NeighbourRows<ExecutionSpace>& rows,
+                          const QueryView& xq, int nq, const SourceView& xs,
+                          const GridGeometry<Dim, Scalar>& grid, const Offsets& offsets,
+                          Scalar small_radius, Scalar large_radius, bool same_set )
+{
+    using vec_type = Vec<Dim, Scalar>;
+    if ( static_cast<int>( rows.near.extent( 0 ) ) < nq || rows.capacity <= 0 )
+        rows.allocate( nq, rows.capacity > 0 ? rows.capacity : 16 );
+    const Scalar r2_small = small_radius * small_radius;
+    const Scalar r2_large = large_radius * large_radius;
+    auto table = rows.table;
+    auto near = rows.near;
+    auto far = rows.far;
+    const int cap = rows.capacity;
+    int longest = 0;
+    Kokkos::parallel_reduce(
+        "pfsph::build_neighbour_rows", Kokkos::RangePolicy<ExecutionSpace>( space, 0, nq ),
+        KOKKOS_LAMBDA( const int i, int& most ) {
+            const vec_type xi = xq( i );
+            int n_near = 0;
+            int n_far = 0;
+            grid.for_each_row( xi, offsets, [&]( const int begin, const int end ) {
+                for ( int j = begin; j < end; ++j )
+                {
+                    if ( same_set && j == i )
+                        continue;
+                    const vec_type d = xi - xs( j );
+                    const Scalar r2 = squared_norm( d );
+                    if ( !( r2 < r2_large ) )
+                        continue;
+                    if ( n_near + n_far < cap )
+                    {
+                        if ( r2 < r2_small )
+                            table( i, n_near ) = j;
+                        else
+                            table( i, cap - 1 - n_far ) = j;
+                    }
+                    if ( r2 < r2_small )
+                        ++n_near;
+                    else
+                        ++n_far;
+                }
+            } );
+            near( i ) = n_near;
+            far( i ) = n_far;
+            if ( n_near + n_far > most )
+                most = n_near + n_far;
+        },
+        Kokkos::Max<int>( longest ) );
+    return longest;
+}
+
+//! Builds rows, growing the capacity until every neighbour fits.
+template <int Dim, class Scalar, class ExecutionSpace, class QueryView, class SourceView,
+          class Offsets>
+void build_neighbour_rows_grow( const ExecutionSpace& space, NeighbourRows<ExecutionSpace>& rows,
+                                const QueryView& xq, int nq, const SourceView& xs,
+                                const GridGeometry<Dim, Scalar>& grid, const Offsets& offsets,
+                                Scalar small_radius, Scalar large_radius, bool same_set )
+{
+    for ( ;; )
+    {
+        const int longest = build_neighbour_rows( space, rows, xq, nq, xs, grid, offsets,
+                                                  small_radius, large_radius, same_set );
+        if ( longest <= rows.capacity )
+            return;
+        rows.allocate( static_cast<int>( rows.near.extent( 0 ) ), longest + longest / 4 + 4 );
+    }
+}
+
+} // namespace pfsph

@@ -1,0 +1,661 @@
+#pragma once
+//! \file pcisph.hpp
+//! PCISPH (Solenthaler and Pajarola 2009) with the pairwise interaction force of Yang et al.
+//! 2017 inside the correction loop, Akinci et al. 2012 boundary particles, Morris viscosity,
+//! the multiphase number density of Eq. (23) and CFL time-step control.
+//!
+//! Densities are kept as ratios theta_i = rho_i / rho0_i with rho_i = m_i sum_j W_ij (Eq. 23;
+//! identical to sum_j m_j W_ij for one fluid), so all phases share one rest value and one
+//! PCISPH stiffness. Every particle has the rest volume V0 = 1 / sum_lattice W (its mass is
+//! rho0_phase V0), which makes the initial lattice exactly at rest density.
+//! \see B. Solenthaler, R. Pajarola, "Predictive-corrective incompressible SPH", ACM TOG 28 (2009)
+//! \see B. Solenthaler, R. Pajarola, "Density contrast SPH interfaces", SCA 2008
+//! \see J. P. Morris, P. J. Fox, Y. Zhu, J. Comput. Phys. 136 (1997) (viscosity)
+
+#include <pfsph/kernels/cubic_spline.hpp>
+#include <pfsph/models/anisotropic_filter.hpp>
+#include <pfsph/models/coefficients.hpp>
+#include <pfsph/models/interaction_force.hpp>
+#include <pfsph/neighbours/neighbour_list.hpp>
+#include <pfsph/particles/particles.hpp>
+#include <pfsph/solvers/pcisph_config.hpp>
+
+#include <string>
+#include <vector>
+
+namespace pfsph
+{
+
+//! \tparam Dim spatial dimension (2 or 3)
+//! \tparam Scalar float (real time) or double (validation)
+//! \tparam ExecutionSpace Kokkos execution space (OpenMP, Serial, Cuda, ...)
+//! \tparam Kernel smoothing kernel template (CubicSpline, WendlandC2), support radius h
+//! \tparam Force interaction force shape (NoForce, CosineForce, AkinciForce)
+//! \tparam Filter NoFilter or AnisotropicFilter (Eqs. 7-12)
+template <int Dim, class Scalar = double, class ExecutionSpace = Kokkos::DefaultExecutionSpace,
+          template <int, class> class Kernel = CubicSpline, class Force = NoForce,
+          class Filter = NoFilter>
+class PcisphSolver
+{
+    static_assert( Dim == 2 || Dim == 3, "pfsph supports Dim == 2 or 3" );
+    static_assert( !Filter::enabled || Force::enabled,
+                   "the anisotropic filter acts on the interaction force: enable a Force" );
+
+  public:
+    static constexpr int dim = Dim;
+    using scalar_type = Scalar;
+    using execution_space = ExecutionSpace;
+    using memory_space = typename execution_space::memory_space;
+    using kernel_type = Kernel<Dim, Scalar>;
+    using force_type = Force;
+    using filter_type = Filter;
+    using vec_type = Vec<Dim, Scalar>;
+    using mat_type = Mat<Dim, Scalar>;
+    using config_type = PcisphConfig<Dim, Scalar>;
+    using fluid_type = FluidParticles<Dim, Scalar, memory_space>;
+    using solid_type = SolidParticles<Dim, Scalar, memory_space>;
+    using rows_type = NeighbourRows<execution_space>;
+    using vector_view = typename fluid_type::vector_view;
+    using scalar_view = typename fluid_type::scalar_view;
+    using index_view = typename fluid_type::index_view;
+    using matrix_view = Kokkos::View<mat_type*, Kokkos::LayoutRight, memory_space>;
+    using table_view = Kokkos::View<Scalar**, Kokkos::LayoutRight, memory_space>;
+    static constexpr bool large_radius_needed = Force::enabled || Filter::enabled;
+
+    //! Everything a kernel reads, as one value copied into each dispatch.
+    struct Context
+    {
+        kernel_type w;       //!< support h
+        kernel_type w_large; //!< support k h (covariance weights)
+        Scalar h;
+        Scalar H;            //!< k h
+        Scalar v0;           //!< rest volume of a particle
+        vec_type gravity;
+        Scalar viscosity;
+        Scalar boundary_viscosity;
+        vector_view x, v, a_pressure, x_pred, a_other, a_int;
+        scalar_view p, density;
+        index_view phase;
+        matrix_view filter;
+        vector_view xb;
+        scalar_view vb;
+        index_view phase_b;
+        rows_type fluid_rows, solid_rows;
+        scalar_view rest_density;
+        table_view fluid_coupling; //!< c_ab rho0_b V0: c_ij m_j of a fluid neighbour
+        table_view solid_coupling; //!< c_aw rho0_a: times V_b gives c_ib m_b of a solid one
+
+        //! Interaction acceleration of fluid particle i at position xi, neighbours read from
+        //! `pos` (x or x_pred): sum_j c_ij m_j f(r) x_ij / r, plus solid neighbours.
+        template <class Positions>
+        KOKKOS_INLINE_FUNCTION vec_type interaction( const int i, const vec_type& xi,
+                                                     const Positions& pos ) const
+        {
+            vec_type a = vec_type::zero();
+            const int pi = phase( i );
+            fluid_rows.for_all( i, [&]( const int j ) {
+                const vec_type d = xi - pos( j );
+                const Scalar r = norm( d );
+                if ( r > Scalar( 0 ) )
+                    a += d * ( fluid_coupling( pi, phase( j ) ) * Force::shape( r, H ) / r );
+            } );
+            solid_rows.for_all( i, [&]( const int b ) {
+                const vec_type d = xi - xb( b );
+                const Scalar r = norm( d );
+                if ( r > Scalar( 0 ) )
+                    a += d * ( solid_coupling( pi, phase_b( b ) ) * vb( b ) *
+                               Force::shape( r, H ) / r );
+            } );
+            return a;
+        }
+
+        //! Covariance of the large neighbourhood at the step's start positions, Eq. (7).
+        KOKKOS_INLINE_FUNCTION mat_type covariance( const int i ) const
+        {
+            mat_type c = mat_type::zero();
+            Scalar weight = Scalar( 0 );
+            const vec_type xi = x( i );
+            auto add = [&]( const vec_type& xj ) {
+                const vec_type d = xj - xi;
+                const Scalar wij = w_large.value( norm( d ) );
+                c.add_outer( d, d, wij );
+                weight += wij;
+            };
+            fluid_rows.for_all( i, [&]( const int j ) { add( x( j ) ); } );
+            solid_rows.for_all( i, [&]( const int b ) { add( xb( b ) ); } );
+            if ( weight > Scalar( 0 ) )
+                c *= Scalar( 1 ) / weight;
+            return c;
+        }
+    };
+
+    PcisphSolver( const config_type& config, const std::vector<Phase>& phases,
+                  const CoefficientMatrix& coefficients = CoefficientMatrix(),
+                  const execution_space& space = execution_space() )
+        : _space( space )
+        , _config( config )
+        , _phases( phases )
+    {
+        _config.validate();
+        if ( phases.empty() )
+            throw std::invalid_argument( "pfsph::PcisphSolver: need at least one phase" );
+        for ( const Phase& ph : phases )
+            if ( ph.fluid && !( std::isfinite( ph.rest_density ) && ph.rest_density > 0 ) )
+                throw std::invalid_argument( "pfsph::PcisphSolver: phase \"" + ph.name +
+                                             "\" needs a positive rest density" );
+        const int np = static_cast<int>( phases.size() );
+        CoefficientMatrix c = coefficients.phases() == 0 ? CoefficientMatrix( np ) : coefficients;
+        if ( c.phases() != np )
+            throw std::invalid_argument(
+                "pfsph::PcisphSolver: coefficient matrix is " + std::to_string( c.phases() ) +
+                "x" + std::to_string( c.phases() ) + " but there are " + std::to_string( np ) +
+                " phases" );
+        _coefficients = c;
+
+        _h = _config.support();
+        _H = large_radius_needed ? _config.interaction_radius_factor * _h : _h;
+        _w = kernel_type::with_support( _h );
+        _w_large = kernel_type::with_support( _H );
+        compute_lattice_constants();
+
+        _rest_density = scalar_view( "pfsph::PcisphSolver::rest_density", np );
+        _fluid_coupling = table_view( "pfsph::PcisphSolver::fluid_coupling", np, np );
+        _solid_coupling = table_view( "pfsph::PcisphSolver::solid_coupling", np, np );
+        auto rho_h = Kokkos::create_mirror_view( _rest_density );
+        auto fc_h = Kokkos::create_mirror_view( _fluid_coupling );
+        auto sc_h = Kokkos::create_mirror_view( _solid_coupling );
+        for ( int a = 0; a < np; ++a )
+        {
+            rho_h( a ) = Scalar( phases[a].fluid ? phases[a].rest_density : 0.0 );
+            for ( int b = 0; b < np; ++b )
+            {
+                fc_h( a, b ) = Scalar( c( a, b ) * phases[b].rest_density * double( _v0 ) );
+                sc_h( a, b ) = Scalar( c( a, b ) * phases[a].rest_density );
+            }
+        }
+        Kokkos::deep_copy( _rest_density, rho_h );
+        Kokkos::deep_copy( _fluid_coupling, fc_h );
+        Kokkos::deep_copy( _solid_coupling, sc_h );
+    }
+
+    //! Loads particles (host arrays). Solids are sorted once and get their volumes V_b.
+    //! Throws if a phase id is out of range or of the wrong kind.
+    void set_particles( const std::vector<vec_type>& fluid_x, const std::vector<vec_type>& fluid_v,
+                        const std::vector<int>& fluid_phase,
+                        const std::vector<vec_type>& solid_x = {},
+                        const std::vector<int>& solid_phase = {} )
+    {
+        const int nf = static_cast<int>( fluid_x.size() );
+        const int ns = static_cast<int>( solid_x.size() );
+        if ( fluid_v.size() != fluid_x.size() || fluid_phase.size() != fluid_x.size() )
+            throw std::invalid_argument(
+                "pfsph::PcisphSolver::set_particles: fluid arrays differ in length" );
+        if ( solid_phase.size() != solid_x.size() )
+            throw std::invalid_argument(
+                "pfsph::PcisphSolver::set_particles: solid arrays differ in length" );
+        const int np = static_cast<int>( _phases.size() );
+        for ( int i = 0; i < nf; ++i )
+            if ( fluid_phase[i] < 0 || fluid_phase[i] >= np || !_phases[fluid_phase[i]].fluid )
+                throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: fluid particle " +
+                                             std::to_string( i ) + " has phase id " +
+                                             std::to_string( fluid_phase[i] ) +
+                                             ", which is not a fluid phase" );
+        for ( int i = 0; i < ns; ++i )
+            if ( solid_phase[i] < 0 || solid_phase[i] >= np || _phases[solid_phase[i]].fluid )
+                throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: solid particle " +
+                                             std::to_string( i ) + " has phase id " +
+                                             std::to_string( solid_phase[i] ) +
+                                             ", which is not a solid phase" );
+
+        // The grid covers the domain and every solid particle.
+        vec_type lo = _config.domain_lo, hi = _config.domain_hi;
+        for ( const vec_type& x : solid_x )
+            for ( int d = 0; d < Dim; ++d )
+            {
+                lo[d] = pfsph::min( lo[d], x[d] );
+                hi[d] = pfsph::max( hi[d], x[d] );
+            }
+        _grid = GridGeometry<Dim, Scalar>::make( lo, hi, _H );
+        _fluid_bins = CellBinning<Dim, Scalar, execution_space>( _grid );
+        _solid_bins = CellBinning<Dim, Scalar, execution_space>( _grid );
+
+        _fluid = fluid_type( nf, "pfsph::fluid" );
+        _fluid_buffer = fluid_type( nf, "pfsph::fluid_buffer" );
+        {
+            auto x = Kokkos::create_mirror_view( _fluid.x );
+            auto v = Kokkos::create_mirror_view( _fluid.v );
+            auto ph = Kokkos::create_mirror_view( _fluid.phase );
+            for ( int i = 0; i < nf; ++i )
+            {
+                x( i ) = fluid_x[i];
+                v( i ) = fluid_v[i];
+                ph( i ) = fluid_phase[i];
+            }
+            Kokkos::deep_copy( _fluid.x, x );
+            Kokkos::deep_copy( _fluid.v, v );
+            Kokkos::deep_copy( _fluid.phase, ph );
+            Kokkos::deep_copy( _fluid.density, Scalar( 1 ) );
+        }
+        _x_pred = vector_view( "pfsph::PcisphSolver::x_pred", nf );
+        _a_other = vector_view( "pfsph::PcisphSolver::a_other", nf );
+        _a_int = vector_view( "pfsph::PcisphSolver::a_int", nf );
+        if ( Filter::enabled )
+            _filter = matrix_view( "pfsph::PcisphSolver::filter", nf );
+
+        solid_type unsorted( ns, "pfsph::solid_unsorted" );
+        {
+            auto x = Kokkos::create_mirror_view( unsorted.x );
+            auto ph = Kokkos::create_mirror_view( unsorted.phase );
+            for ( int i = 0; i < ns; ++i )
+            {
+                x( i ) = solid_x[i];
+                ph( i ) = solid_phase[i];
+            }
+            Kokkos::deep_copy( unsorted.x, x );
+            Kokkos::deep_copy( unsorted.phase, ph );
+        }
+        _solid = solid_type( ns, "pfsph::solid" );
+        _solid_bins.bin( _space, unsorted.x, ns );
+        solid_type::gather( _space, unsorted, _solid, _solid_bins.permutation(), ns );
+        compute_solid_volumes();
+
+        _time = 0;
+        _max_speed = 0;
+        _max_acceleration = 0;
+        _removed_total = 0;
+        measure_motion();
+    }
+
+    //! One step with the largest stable time step (CFL, viscous and force limits, dt_max).
+    StepReport step() { return step( _config.dt_max ); }
+
+    //! One step of at most `dt_request`; a request above the stability limit is reduced
+    //! (report.dt_limited) rather than taken.
+    StepReport step( Scalar dt_request )
+    {
+        Kokkos::Profiling::pushRegion( "pfsph::PcisphSolver::step" );
+        StepReport report;
+        const Scalar limit = stable_time_step();
+        Scalar dt = dt_request;
+        if ( !( dt > Scalar( 0 ) ) || !is_finite( dt ) )
+            throw std::invalid_argument( "pfsph::PcisphSolver::step: dt must be positive" );
+        if ( dt > limit )
+        {
+            dt = limit;
+            report.dt_limited = true;
+        }
+        report.dt = double( dt );
+
+        report.removed = update_neighbours();
+        compute_non_pressure();
+        if ( !_config.warm_start )
+        {
+            Kokkos::deep_copy( _space, _fluid.p, Scalar( 0 ) );
+            Kokkos::deep_copy( _space, _fluid.a_pressure, vec_type::zero() );
+        }
+        Scalar error = Scalar( 0 );
+        int iteration = 0;
+        for ( ;; )
+        {
+            predict( dt );
+            error = correct_density( dt );
+            compute_pressure_acceleration();
+            ++iteration;
+            const bool converged =
+                iteration >= _config.min_iterations && error <= _config.density_tolerance;
+            if ( converged || iteration >= _config.max_iterations )
+                break;
+        }
+        integrate( dt );
+        report.iterations = iteration;
+        report.density_error = double( error );
+        report.converged = error <= _config.density_tolerance;
+        report.max_speed = double( _max_speed );
+        report.max_acceleration = double( _max_acceleration );
+        _time += double( dt );
+        const bool finite = _state_finite && is_finite( _max_speed );
+        const bool unresolvable = _max_speed * _config.dt_min > _config.spacing;
+        if ( !finite || unresolvable )
+            report.status = StepReport::Status::blown_up;
+        Kokkos::Profiling::popRegion();
+        return report;
+    }
+
+    //! The stability limit for the next step: min(dt_max, cfl dx / v_max,
+    //! cfl sqrt(dx / a_max), 0.125 h^2 / nu), never below dt_min.
+    Scalar stable_time_step() const
+    {
+        Scalar dt = _config.dt_max;
+        if ( _max_speed > Scalar( 0 ) )
+            dt = pfsph::min( dt, _config.cfl * _config.spacing / _max_speed );
+        if ( _max_acceleration > Scalar( 0 ) )
+            dt = pfsph::min( dt, _config.cfl * kmath::sqrt( _config.spacing / _max_acceleration ) );
+        const Scalar nu = pfsph::max( _config.viscosity, _config.boundary_viscosity );
+        if ( nu > Scalar( 0 ) )
+            dt = pfsph::min( dt, Scalar( 0.125 ) * _h * _h / nu );
+        return pfsph::max( dt, _config.dt_min );
+    }
+
+    // ---- stages. Public: CUDA device lambdas cannot live in private member functions. ----
+
+    //! Sorts the fluid by cell, drops particles that left the domain, rebuilds neighbour rows.
+    //! Returns the number of particles removed.
+    int update_neighbours()
+    {
+        ScopedRegion region( "pfsph::PcisphSolver::update_neighbours" );
+        const int n = _fluid.count;
+        const int inside = _fluid_bins.bin( _space, _fluid.x, n );
+        fluid_type::gather( _space, _fluid, _fluid_buffer, _fluid_bins.permutation(), inside );
+        std::swap( _fluid, _fluid_buffer );
+        _fluid.count = inside;
+        _fluid_buffer.count = inside;
+        const int removed = n - inside;
+        _removed_total += removed;
+        build_neighbour_rows_grow( _space, _fluid_rows, _fluid.x, inside, _fluid.x, _grid,
+                                   _fluid_bins.offsets(), _h, _H, true );
+        build_neighbour_rows_grow( _space, _solid_rows, _fluid.x, inside, _solid.x, _grid,
+                                   _solid_bins.offsets(), _h, _H, false );
+        return removed;
+    }
+
+    //! Gravity and viscosity into a_other; the interaction force (and filter tensor) at the
+    //! start positions into a_int.
+    void compute_non_pressure()
+    {
+        ScopedRegion region( "pfsph::PcisphSolver::compute_non_pressure" );
+        const Context c = context();
+        const Scalar visc = Scalar( 2 * ( Dim + 2 ) ) * c.viscosity * c.v0;
+        const Scalar visc_b = Scalar( 2 * ( Dim + 2 ) ) * c.boundary_viscosity;
+        const Scalar eps = Scalar( 0.01 ) * c.h * c.h;
+        const Scalar s_min = _config.filter_s_min;
+        const Scalar eta = _config.filter_eta;
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::compute_non_pressure",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            KOKKOS_LAMBDA( const int i ) {
+                const vec_type xi = c.x( i );
+                const vec_type vi = c.v( i );
+                vec_type a = c.gravity;
+                if ( visc > Scalar( 0 ) )
+                    c.fluid_rows.for_near( i, [&]( const int j ) {
+                        const vec_type d = xi - c.x( j );
+                        const Scalar r = norm( d );
+                        const Scalar proj = dot( vi - c.v( j ), d ) / ( r * r + eps );
+                        a += c.w.gradient( d, r ) * ( visc * proj );
+                    } );
+                if ( visc_b > Scalar( 0 ) )
+                    c.solid_rows.for_near( i, [&]( const int b ) {
+                        const vec_type d = xi - c.xb( b );
+                        const Scalar r = norm( d );
+                        const Scalar proj = dot( vi, d ) / ( r * r + eps );
+                        a += c.w.gradient( d, r ) * ( visc_b * c.vb( b ) * proj );
+                    } );
+                c.a_other( i ) = a;
+                if ( Force::enabled )
+                {
+                    vec_type f = c.interaction( i, xi, c.x );
+                    if ( Filter::enabled )
+                    {
+                        const mat_type t = filter_tensor( c.covariance( i ), s_min, eta );
+                        c.filter( i ) = t;
+                        f = t * f;
+                    }
+                    c.a_int( i ) = f;
+                }
+                else
+                    c.a_int( i ) = vec_type::zero();
+            } );
+    }
+
+    //! x_pred = x + dt (v + dt a), a = a_other + a_pressure + a_int.
+    void predict( Scalar dt )
+    {
+        const Context c = context();
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::predict",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            KOKKOS_LAMBDA( const int i ) {
+                const vec_type a = c.a_other( i ) + c.a_pressure( i ) + c.a_int( i );
+                c.x_pred( i ) = c.x( i ) + ( c.v( i ) + a * dt ) * dt;
+            } );
+    }
+
+    //! Density at the predicted positions, pressure update p += delta rho0 (theta - 1),
+    //! p >= 0. Returns the mean relative compression.
+    Scalar correct_density( Scalar dt )
+    {
+        const Context c = context();
+        const Scalar self = c.v0 * c.w.value( Scalar( 0 ) );
+        // PCISPH stiffness: p += rho0 (theta - 1) / (2 dt^2 V0^2 K)
+        const Scalar stiffness = Scalar( 1 ) / ( Scalar( 2 ) * dt * dt * c.v0 * c.v0 * _stiffness_sum );
+        Scalar sum = Scalar( 0 );
+        Kokkos::parallel_reduce(
+            "pfsph::PcisphSolver::correct_density",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            KOKKOS_LAMBDA( const int i, Scalar& err_sum ) {
+                const vec_type xi = c.x_pred( i );
+                Scalar theta = self;
+                c.fluid_rows.for_near( i, [&]( const int j ) {
+                    theta += c.v0 * c.w.value( norm( xi - c.x_pred( j ) ) );
+                } );
+                c.solid_rows.for_near( i, [&]( const int b ) {
+                    theta += c.vb( b ) * c.w.value( norm( xi - c.xb( b ) ) );
+                } );
+                const Scalar err = theta - Scalar( 1 );
+                c.density( i ) = theta;
+                const Scalar p = c.p( i ) + stiffness * c.rest_density( c.phase( i ) ) * err;
+                c.p( i ) = p > Scalar( 0 ) ? p : Scalar( 0 );
+                err_sum += err > Scalar( 0 ) ? err : Scalar( 0 );
+            },
+            Kokkos::Sum<Scalar>( sum ) );
+        return _fluid.count > 0 ? sum / Scalar( _fluid.count ) : Scalar( 0 );
+    }
+
+    //! Pressure acceleration at the predicted positions (Eq. 4 in number-density form,
+    //! Akinci boundary term), and the interaction force there when evaluated per iteration.
+    void compute_pressure_acceleration()
+    {
+        const Context c = context();
+        const bool per_iteration =
+            Force::enabled && _config.evaluation == InteractionEvaluation::per_iteration;
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::compute_pressure_acceleration",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            KOKKOS_LAMBDA( const int i ) {
+                const vec_type xi = c.x_pred( i );
+                const Scalar rho0 = c.rest_density( c.phase( i ) );
+                const Scalar ti = c.density( i );
+                const Scalar pi_ = c.p( i ) / ( ti * ti );
+                vec_type sum = vec_type::zero();
+                c.fluid_rows.for_near( i, [&]( const int j ) {
+                    const vec_type d = xi - c.x_pred( j );
+                    const Scalar tj = c.density( j );
+                    sum += c.w.gradient( d, norm( d ) ) * ( pi_ + c.p( j ) / ( tj * tj ) );
+                } );
+                vec_type a = sum * ( -c.v0 / rho0 );
+                vec_type sum_b = vec_type::zero();
+                c.solid_rows.for_near( i, [&]( const int b ) {
+                    const vec_type d = xi - c.xb( b );
+                    sum_b += c.w.gradient( d, norm( d ) ) * c.vb( b );
+                } );
+                a += sum_b * ( -pi_ / rho0 );
+                c.a_pressure( i ) = a;
+                if ( per_iteration )
+                {
+                    vec_type f = c.interaction( i, xi, c.x_pred );
+                    if ( Filter::enabled )
+                        f = c.filter( i ) * f;
+                    c.a_int( i ) = f;
+                }
+            } );
+    }
+
+    //! Semi-implicit Euler: v += dt a, x += dt v; measures max speed and acceleration.
+    void integrate( Scalar dt )
+    {
+        const Context c = context();
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::integrate",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            KOKKOS_LAMBDA( const int i ) {
+                const vec_type a = c.a_other( i ) + c.a_pressure( i ) + c.a_int( i );
+                const vec_type v = c.v( i ) + a * dt;
+                c.v( i ) = v;
+                c.x( i ) = c.x( i ) + v * dt;
+            } );
+        measure_motion();
+    }
+
+    //! Max speed, max total acceleration and finiteness of the state.
+    void measure_motion()
+    {
+        const Context c = context();
+        Scalar v2 = Scalar( 0 ), a2 = Scalar( 0 );
+        int bad = 0;
+        Kokkos::parallel_reduce(
+            "pfsph::PcisphSolver::measure_motion",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            KOKKOS_LAMBDA( const int i, Scalar& vmax, Scalar& amax, int& nonfinite ) {
+                const Scalar s = squared_norm( c.v( i ) );
+                const vec_type a = c.a_other( i ) + c.a_pressure( i ) + c.a_int( i );
+                const Scalar s_a = squared_norm( a );
+                if ( !is_finite( s ) || !is_finite( squared_norm( c.x( i ) ) ) )
+                    nonfinite += 1;
+                vmax = s > vmax ? s : vmax;
+                amax = s_a > amax ? s_a : amax;
+            },
+            Kokkos::Max<Scalar>( v2 ), Kokkos::Max<Scalar>( a2 ), Kokkos::Sum<int>( bad ) );
+        _max_speed = kmath::sqrt( v2 );
+        _max_acceleration = kmath::sqrt( a2 );
+        _state_finite = bad == 0;
+    }
+
+    // ---- access ----
+    const config_type& config() const { return _config; }
+    const std::vector<Phase>& phases() const { return _phases; }
+    const CoefficientMatrix& coefficients() const { return _coefficients; }
+    const fluid_type& fluid() const { return _fluid; }
+    const solid_type& solid() const { return _solid; }
+    const rows_type& fluid_rows() const { return _fluid_rows; }
+    const rows_type& solid_rows() const { return _solid_rows; }
+    const vector_view& interaction_acceleration() const { return _a_int; }
+    const vector_view& other_acceleration() const { return _a_other; }
+    const matrix_view& filter_tensors() const { return _filter; }
+    const kernel_type& kernel() const { return _w; }
+    double time() const { return _time; }
+    int removed_total() const { return _removed_total; }
+    Scalar support() const { return _h; }           //!< h
+    Scalar interaction_radius() const { return _H; } //!< k h (h when no interaction)
+    Scalar rest_volume() const { return _v0; }      //!< V0
+    Scalar max_speed() const { return _max_speed; }
+    const execution_space& space() const { return _space; }
+
+    Context context() const
+    {
+        Context c;
+        c.w = _w;
+        c.w_large = _w_large;
+        c.h = _h;
+        c.H = _H;
+        c.v0 = _v0;
+        c.gravity = _config.gravity;
+        c.viscosity = _config.viscosity;
+        c.boundary_viscosity = _config.boundary_viscosity;
+        c.x = _fluid.x;
+        c.v = _fluid.v;
+        c.a_pressure = _fluid.a_pressure;
+        c.p = _fluid.p;
+        c.density = _fluid.density;
+        c.phase = _fluid.phase;
+        c.x_pred = _x_pred;
+        c.a_other = _a_other;
+        c.a_int = _a_int;
+        c.filter = _filter;
+        c.xb = _solid.x;
+        c.vb = _solid.volume;
+        c.phase_b = _solid.phase;
+        c.fluid_rows = _fluid_rows;
+        c.solid_rows = _solid_rows;
+        c.rest_density = _rest_density;
+        c.fluid_coupling = _fluid_coupling;
+        c.solid_coupling = _solid_coupling;
+        return c;
+    }
+
+  private:
+    //! V0 = 1 / sum_lattice W and K = |sum grad W|^2 + sum |grad W|^2 on a full lattice of
+    //! spacing dx (the PCISPH prototype particle).
+    void compute_lattice_constants()
+    {
+        const double dx = double( _config.spacing );
+        const int reach = static_cast<int>( double( _h ) / dx ) + 1;
+        double sum_w = 0, sum_g2 = 0;
+        double sum_g[Dim] = {};
+        const int kz = Dim == 3 ? reach : 0;
+        for ( int a = -reach; a <= reach; ++a )
+            for ( int b = -reach; b <= reach; ++b )
+                for ( int e = -kz; e <= kz; ++e )
+                {
+                    vec_type d = vec_type::zero();
+                    d[0] = Scalar( a * dx );
+                    d[1] = Scalar( b * dx );
+                    if ( Dim == 3 )
+                        d[Dim - 1] = Scalar( e * dx );
+                    const Scalar r = norm( d );
+                    sum_w += double( _w.value( r ) );
+                    const vec_type g = _w.gradient( d, r );
+                    sum_g2 += double( squared_norm( g ) );
+                    for ( int k = 0; k < Dim; ++k )
+                        sum_g[k] += double( g[k] );
+                }
+        double g2 = 0;
+        for ( int k = 0; k < Dim; ++k )
+            g2 += sum_g[k] * sum_g[k];
+        _v0 = Scalar( 1.0 / sum_w );
+        _stiffness_sum = Scalar( g2 + sum_g2 );
+    }
+
+    //! V_b = 1 / sum_k W(x_b - x_k) over solid particles (Akinci et al. 2012, Eq. 4).
+    void compute_solid_volumes()
+    {
+        auto xb = _solid.x;
+        auto vb = _solid.volume;
+        auto offsets = _solid_bins.offsets();
+        const auto grid = _grid;
+        const kernel_type w = _w;
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::compute_solid_volumes",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+            KOKKOS_LAMBDA( const int b ) {
+                const vec_type xi = xb( b );
+                Scalar sum = Scalar( 0 );
+                grid.for_each_row( xi, offsets, [&]( const int begin, const int end ) {
+                    for ( int k = begin; k < end; ++k )
+                        sum += w.value( norm( xi - xb( k ) ) );
+                } );
+                vb( b ) = Scalar( 1 ) / sum;
+            } );
+    }
+
+    execution_space _space;
+    config_type _config;
+    std::vector<Phase> _phases;
+    CoefficientMatrix _coefficients;
+    Scalar _h = 0, _H = 0, _v0 = 0, _stiffness_sum = 0;
+    kernel_type _w{}, _w_large{};
+    GridGeometry<Dim, Scalar> _grid{};
+    CellBinning<Dim, Scalar, execution_space> _fluid_bins, _solid_bins;
+    fluid_type _fluid, _fluid_buffer;
+    solid_type _solid;
+    rows_type _fluid_rows, _solid_rows;
+    vector_view _x_pred, _a_other, _a_int;
+    matrix_view _filter;
+    scalar_view _rest_density;
+    table_view _fluid_coupling, _solid_coupling;
+    double _time = 0;
+    Scalar _max_speed = 0, _max_acceleration = 0;
+    bool _state_finite = true;
+    int _removed_total = 0;
+};
+
+} // namespace pfsph

@@ -1,0 +1,125 @@
+#pragma once
+//! \file pcisph_config.hpp
+//! Run-time parameters of the PCISPH solver and the phase table. Compile-time features
+//! (kernel, interaction force, filter) are template parameters of PcisphSolver.
+
+#include <pfsph/core/vec.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pfsph
+{
+
+//! Where the interaction force is evaluated inside a PCISPH step (paper Section 3.1).
+enum class InteractionEvaluation
+{
+    per_iteration, //!< at the predicted positions in every correction iteration
+    once_per_step  //!< once, at the positions of the start of the step
+};
+
+//! One phase: a fluid with a rest density, or a solid (boundary particles).
+struct Phase
+{
+    std::string name;
+    bool fluid = true;
+    double rest_density = 1000.0; //!< kg/m^3; used for fluids
+};
+
+//! Default enlarged-radius factor k (paper Eq. 5): k = (N_large / N_small)^(1/Dim) with the
+//! paper's neighbour counts N_small = 30, N_large = 80 kept in both dimensions, i.e. the same
+//! ratio of neighbours inside k h to neighbours inside h: 1.387 in 3D, 1.633 in 2D.
+template <int Dim>
+inline double default_interaction_radius_factor()
+{
+    return std::pow( 80.0 / 30.0, 1.0 / Dim );
+}
+
+//! \tparam Dim spatial dimension \tparam Scalar float or double
+template <int Dim, class Scalar>
+struct PcisphConfig
+{
+    using vec_type = Vec<Dim, Scalar>;
+
+    Scalar spacing = Scalar( 0.01 );      //!< dx: initial lattice spacing, m
+    Scalar support_factor = Scalar( 2 );  //!< h = support_factor * dx (h: support radius)
+    vec_type gravity = vec_type::zero();  //!< m/s^2
+    Scalar viscosity = Scalar( 0 );       //!< kinematic viscosity nu (Morris et al. 1997), m^2/s
+    Scalar boundary_viscosity = Scalar( 0 ); //!< nu against solids (0: free slip)
+    Scalar density_tolerance = Scalar( 0.01 ); //!< mean relative compression to stop at
+    int min_iterations = 2;
+    int max_iterations = 50;
+    bool warm_start = false;              //!< start each step from the last pressure (experimental)
+    Scalar cfl = Scalar( 0.4 );           //!< dt <= cfl * dx / max|v|
+    Scalar dt_max = Scalar( 1e-3 );
+    Scalar dt_min = Scalar( 1e-7 );
+    Scalar interaction_radius_factor = Scalar( default_interaction_radius_factor<Dim>() ); //!< k
+    InteractionEvaluation evaluation = InteractionEvaluation::per_iteration;
+    Scalar filter_eta = Scalar( 0.2 );    //!< eta of Eq. (11)
+    Scalar filter_s_min = Scalar( 0.5 );  //!< s_min of Eq. (9), relative to the largest eigenvalue
+    vec_type domain_lo = vec_type::zero(); //!< fluid leaving [domain_lo, domain_hi] is removed
+    vec_type domain_hi = vec_type::zero();
+
+    Scalar support() const { return support_factor * spacing; }
+
+    //! Throws std::invalid_argument naming the first invalid parameter.
+    void validate() const
+    {
+        auto fail = []( const std::string& what ) {
+            throw std::invalid_argument( "pfsph::PcisphConfig: " + what );
+        };
+        auto positive = []( Scalar v ) { return std::isfinite( double( v ) ) && v > Scalar( 0 ); };
+        if ( !positive( spacing ) )
+            fail( "spacing must be a positive number" );
+        if ( !positive( support_factor ) || !( support_factor > Scalar( 1 ) ) )
+            fail( "support_factor must be > 1 (h = support_factor * spacing)" );
+        if ( !( viscosity >= Scalar( 0 ) ) || !( boundary_viscosity >= Scalar( 0 ) ) )
+            fail( "viscosity must be >= 0" );
+        if ( !positive( density_tolerance ) || !( density_tolerance < Scalar( 1 ) ) )
+            fail( "density_tolerance must be in (0, 1)" );
+        if ( min_iterations < 1 || max_iterations < min_iterations )
+            fail( "need 1 <= min_iterations <= max_iterations" );
+        if ( !positive( cfl ) || cfl > Scalar( 1 ) )
+            fail( "cfl must be in (0, 1]" );
+        if ( !positive( dt_min ) || !positive( dt_max ) || dt_max < dt_min )
+            fail( "need 0 < dt_min <= dt_max" );
+        if ( !std::isfinite( double( interaction_radius_factor ) ) ||
+             !( interaction_radius_factor > Scalar( 1 ) ) )
+            fail( "interaction_radius_factor k must be > 1" );
+        if ( !( filter_eta >= Scalar( 0 ) && filter_eta <= Scalar( 1 ) ) )
+            fail( "filter_eta must be in [0, 1]" );
+        if ( !( filter_s_min > Scalar( 0 ) && filter_s_min <= Scalar( 1 ) ) )
+            fail( "filter_s_min must be in (0, 1]" );
+        for ( int d = 0; d < Dim; ++d )
+        {
+            if ( !std::isfinite( double( gravity[d] ) ) )
+                fail( "gravity must be finite" );
+            if ( !std::isfinite( double( domain_lo[d] ) ) || !std::isfinite( double( domain_hi[d] ) ) ||
+                 !( domain_hi[d] > domain_lo[d] ) )
+                fail( "domain_hi must exceed domain_lo on every axis" );
+        }
+    }
+};
+
+//! What one step did.
+struct StepReport
+{
+    enum class Status
+    {
+        ok,
+        blown_up //!< non-finite state or a speed that not even dt_min can resolve
+    };
+    Status status = Status::ok;
+    double dt = 0;                 //!< time step taken
+    bool dt_limited = false;       //!< the requested dt was reduced to the stability limit
+    int iterations = 0;            //!< PCISPH correction iterations
+    double density_error = 0;      //!< mean relative compression after the last iteration
+    bool converged = false;        //!< density_error <= tolerance within max_iterations
+    int removed = 0;               //!< fluid particles that left the domain this step
+    double max_speed = 0;          //!< after the step
+    double max_acceleration = 0;   //!< of the step
+};
+
+} // namespace pfsph
