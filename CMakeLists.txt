@@ -31,8 +31,7 @@ if(PFSPH_IS_TOP_LEVEL)
   set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 endif()
 
-list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
-include(pfsphHelpers)
+include("${CMAKE_CURRENT_SOURCE_DIR}/cmake/pfsphHelpers.cmake")
 pfsph_check_version_header("${CMAKE_CURRENT_SOURCE_DIR}/include/pfsph/version.hpp")
 
 # --- dependencies ------------------------------------------------------------------------------

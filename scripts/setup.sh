@@ -26,7 +26,7 @@ readonly kokkos_options=(-DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_STANDARD=17
     -DKokkos_ENABLE_SERIAL=ON -DKokkos_ENABLE_OPENMP=ON)
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-export PFSPH_CACHE=${PFSPH_CACHE:-$HOME/.cache/pfsph}
+export PFSPH_CACHE=${PFSPH_CACHE:-${HOME:-$(echo ~)}/.cache/pfsph}
 jobs=${PFSPH_JOBS:-$(nproc 2>/dev/null || echo 2)}
 kokkos_prefix=$PFSPH_CACHE/kokkos-$kokkos_version
 stamp=$kokkos_prefix/.pfsph-setup-stamp

@@ -15,4 +15,4 @@ jobs=${PFSPH_JOBS:-$(nproc 2>/dev/null || echo 2)}
 
 bash scripts/setup.sh --configure "$build" "$@"
 cmake --build "$build" -j "$jobs"
-ctest --test-dir "$build" --output-on-failure -j "$jobs"
+ctest --test-dir "$build" --output-on-failure --no-tests=error -j "$jobs"
