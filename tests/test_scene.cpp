@@ -21,6 +21,16 @@ using nlohmann::json;
 
 const std::string source = "scenes/test_case.json";
 
+//! The repository root (given by the build system, else found from this file's path).
+std::filesystem::path source_dir()
+{
+#ifdef PFSPH_SOURCE_DIR
+    return PFSPH_SOURCE_DIR;
+#else
+    return std::filesystem::path( __FILE__ ).parent_path().parent_path();
+#endif
+}
+
 //! A valid scene: a 10 x 5 (x 4) cell box of water in a closed-bottom container, dx = 0.1.
 json base_scene( int dim )
 {
@@ -32,15 +42,17 @@ json base_scene( int dim )
     scene["particle_spacing"] = 0.1;
     scene["gravity"] = dim == 2 ? json{ 0.0, -9.81 } : json{ 0.0, 0.0, -9.81 };
     scene["time"] = { { "end", 1.0 } };
-    scene["phases"] = json::array( { { { "name", "water" }, { "kind", "fluid" }, { "rest_density", 1000.0 } },
-                                     { { "name", "wall" }, { "kind", "solid" } } } );
+    scene["phases"] =
+        json::array( { { { "name", "water" }, { "kind", "fluid" }, { "rest_density", 1000.0 } },
+                       { { "name", "wall" }, { "kind", "solid" } } } );
     json box_max = dim == 2 ? json{ 1.0, 0.5 } : json{ 1.0, 0.5, 0.4 };
     json origin = dim == 2 ? json{ 0.0, 0.0 } : json{ 0.0, 0.0, 0.0 };
-    scene["fluid_blocks"] =
-        json::array( { { { "phase", "water" }, { "box", { { "min", origin }, { "max", box_max } } } } } );
+    scene["fluid_blocks"] = json::array(
+        { { { "phase", "water" }, { "box", { { "min", origin }, { "max", box_max } } } } } );
     scene["solid_blocks"] = json::array(
         { { { "phase", "wall" },
-            { "container", { { "min", origin }, { "max", scene["domain"]["max"] }, { "layers", 2 } } } } } );
+            { "container",
+              { { "min", origin }, { "max", scene["domain"]["max"] }, { "layers", 2 } } } } } );
     return scene;
 }
 
@@ -108,12 +120,16 @@ TEST_P( SceneTest, BaseSceneParsesWithDefaults )
 TEST_P( SceneTest, InteractionCoefficientsAreSymmetric )
 {
     json scene = base_scene( dim() );
-    scene["phases"].push_back( { { "name", "oil" }, { "kind", "fluid" }, { "rest_density", 800 } } );
+    scene["phases"].push_back(
+        { { "name", "oil" }, { "kind", "fluid" }, { "rest_density", 800 } } );
     scene["interaction"] = { { "force", "cosine" },
                              { "k", 1.5 },
                              { "evaluation", "once_per_step" },
-                             { "coefficients", { { "water-water", 1.4e4 }, { "water-wall", 6e3 },
-                                                 { "wall-water", 6e3 }, { "oil-water", 1e3 } } },
+                             { "coefficients",
+                               { { "water-water", 1.4e4 },
+                                 { "water-wall", 6e3 },
+                                 { "wall-water", 6e3 },
+                                 { "oil-water", 1e3 } } },
                              { "filter", { { "eta", 0.3 }, { "s_min", 0.4 } } } };
     pfsph::SceneSpec spec = pfsph::parse_scene( scene, source );
     EXPECT_EQ( spec.interaction.force, "cosine" );
@@ -135,7 +151,7 @@ TEST_P( SceneTest, InteractionCoefficientsAreSymmetric )
 
 TEST( SceneFiles, RepositoryScenesLoadAndGenerate )
 {
-    std::filesystem::path dir = std::filesystem::path( __FILE__ ).parent_path().parent_path() / "scenes";
+    std::filesystem::path dir = source_dir() / "scenes";
     ASSERT_TRUE( std::filesystem::is_directory( dir ) ) << dir;
     int files = 0;
     for ( const auto& entry : std::filesystem::directory_iterator( dir ) )
@@ -161,7 +177,8 @@ TEST( SceneFiles, RepositoryScenesLoadAndGenerate )
 
 TEST( SceneErrors, MalformedJsonNamesFileLineAndColumn )
 {
-    std::string path = write_temp( "pfsph_malformed.json", "{\n  \"name\": \"x\",\n  \"dim\": 2,,\n}\n" );
+    std::string path =
+        write_temp( "pfsph_malformed.json", "{\n  \"name\": \"x\",\n  \"dim\": 2,,\n}\n" );
     try
     {
         pfsph::load_scene( path );
@@ -192,8 +209,8 @@ TEST( SceneErrors, UnreadableFile )
 
 TEST( SceneErrors, DuplicateKeyIsRejected )
 {
-    std::string path = write_temp( "pfsph_duplicate.json",
-                                   base_scene( 2 ).dump().insert( 1, "\"dim\": 3, " ) );
+    std::string path =
+        write_temp( "pfsph_duplicate.json", base_scene( 2 ).dump().insert( 1, "\"dim\": 3, " ) );
     try
     {
         pfsph::load_scene( path );
@@ -236,8 +253,8 @@ TEST_P( SceneTest, NoFluidParticles )
 TEST_P( SceneTest, FluidUnderSolidLeavesNoParticles )
 {
     json scene = base_scene( dim() );
-    scene["solid_blocks"].push_back( { { "phase", "wall" },
-                                       { "box", { { "min", vec( 0.0 ) }, { "max", vec( 1.0 ) } } } } );
+    scene["solid_blocks"].push_back(
+        { { "phase", "wall" }, { "box", { { "min", vec( 0.0 ) }, { "max", vec( 1.0 ) } } } } );
     pfsph::SceneSpec spec = pfsph::parse_scene( scene, source );
     try
     {
@@ -309,7 +326,8 @@ TEST_P( SceneTest, WrongArrayLength )
 {
     json scene = base_scene( dim() );
     scene["gravity"] = json::array( { 0.0 } );
-    expect_error( scene, "gravity", "expected an array of " + std::to_string( dim() ) + " numbers" );
+    expect_error( scene, "gravity",
+                  "expected an array of " + std::to_string( dim() ) + " numbers" );
     scene = base_scene( dim() );
     scene["domain"]["min"] = vec( 0.0 );
     scene["domain"]["min"].push_back( 0.0 );
@@ -373,7 +391,8 @@ TEST_P( SceneTest, PhaseErrors )
 {
     json scene = base_scene( dim() );
     scene["fluid_blocks"][0]["phase"] = "oil";
-    expect_error( scene, "fluid_blocks[0].phase", "unknown phase \"oil\" (phases are: water, wall)" );
+    expect_error( scene, "fluid_blocks[0].phase",
+                  "unknown phase \"oil\" (phases are: water, wall)" );
     scene = base_scene( dim() );
     scene["solid_blocks"][0]["phase"] = "glass";
     expect_error( scene, "solid_blocks[0].phase", "unknown phase \"glass\"" );
@@ -453,8 +472,7 @@ TEST_P( SceneTest, ContainerLayerCountsAreExact )
     // Interior 20 x 10 (x 10) cells, 2 layers.
     pfsph::SceneSpec spec = pfsph::parse_scene( base_scene( dim() ), source );
     const std::size_t L = 2;
-    auto count = [&]( bool open_top )
-    {
+    auto count = [&]( bool open_top ) {
         spec.solid_blocks[0].open_top = open_top;
         return pfsph::generate_particles( spec ).solid_count();
     };
@@ -536,7 +554,8 @@ TEST_P( SceneTest, SolidBoxRemovesCoveredFluid )
     json lo = vec( 0.0 );
     json hi = vec( 1.0 );
     hi[0] = 0.2; // covers the first two cell columns of the fluid box
-    scene["solid_blocks"].push_back( { { "phase", "wall" }, { "box", { { "min", lo }, { "max", hi } } } } );
+    scene["solid_blocks"].push_back(
+        { { "phase", "wall" }, { "box", { { "min", lo }, { "max", hi } } } } );
     pfsph::ParticleSet set = pfsph::generate_particles( pfsph::parse_scene( scene, source ) );
     const std::size_t layer = dim() == 2 ? 5u : 5u * 4u;
     EXPECT_EQ( set.fluid_count(), 8u * layer );
@@ -551,7 +570,8 @@ TEST_P( SceneTest, SphereShellCountMatchesShellVolume )
     const int layers = 2;
     scene["solid_blocks"] = json::array(
         { { { "phase", "wall" },
-            { "sphere_shell", { { "center", vec( 0.5 ) }, { "radius", r }, { "layers", layers } } } } } );
+            { "sphere_shell",
+              { { "center", vec( 0.5 ) }, { "radius", r }, { "layers", layers } } } } } );
     pfsph::ParticleSet set = pfsph::generate_particles( pfsph::parse_scene( scene, source ) );
     const double pi = std::acos( -1.0 );
     const double R = r + layers * 0.01;

@@ -33,14 +33,14 @@ namespace pfsph
 struct ParticleSet
 {
     int dim = 2;
-    double particle_spacing = 0.0;        //!< dx
-    std::vector<double> fluid_positions;  //!< dim * fluid_count()
-    std::vector<double> fluid_velocities; //!< dim * fluid_count()
-    std::vector<int> fluid_phase;         //!< fluid_count()
-    std::vector<double> solid_positions;  //!< dim * solid_count()
-    std::vector<int> solid_phase;         //!< solid_count()
+    double particle_spacing = 0.0;         //!< dx
+    std::vector<double> fluid_positions;   //!< dim * fluid_count()
+    std::vector<double> fluid_velocities;  //!< dim * fluid_count()
+    std::vector<int> fluid_phase;          //!< fluid_count()
+    std::vector<double> solid_positions;   //!< dim * solid_count()
+    std::vector<int> solid_phase;          //!< solid_count()
     std::vector<std::size_t> phase_counts; //!< particles of each phase (fluid or solid)
-    std::size_t fluid_removed = 0;        //!< fluid lattice points dropped under solid blocks
+    std::size_t fluid_removed = 0;         //!< fluid lattice points dropped under solid blocks
 
     std::size_t fluid_count() const { return fluid_phase.size(); }
     std::size_t solid_count() const { return solid_phase.size(); }
@@ -76,8 +76,7 @@ void for_each_fluid_block_point( const SceneSpec& spec, const FluidBlockSpec& bl
     if ( block.shape == "box" )
     {
         for_each_index( intersect( cells_inside_box( lattice, block.box ), domain ),
-                        [&]( const std::array<std::int64_t, 3>& index )
-                        {
+                        [&]( const std::array<std::int64_t, 3>& index ) {
                             lattice.position( index, x );
                             f( index, x );
                         } );
@@ -85,14 +84,13 @@ void for_each_fluid_block_point( const SceneSpec& spec, const FluidBlockSpec& bl
     else
     {
         const double r2 = block.radius * block.radius * ( 1.0 + 1e-12 );
-        for_each_index( intersect( cells_around_sphere( lattice, block.center, block.radius ),
-                                   domain ),
-                        [&]( const std::array<std::int64_t, 3>& index )
-                        {
-                            lattice.position( index, x );
-                            if ( squared_distance( x, block.center, spec.dim ) <= r2 )
-                                f( index, x );
-                        } );
+        for_each_index(
+            intersect( cells_around_sphere( lattice, block.center, block.radius ), domain ),
+            [&]( const std::array<std::int64_t, 3>& index ) {
+                lattice.position( index, x );
+                if ( squared_distance( x, block.center, spec.dim ) <= r2 )
+                    f( index, x );
+            } );
     }
 }
 
@@ -123,17 +121,15 @@ void for_each_solid_block_point( const SceneSpec& spec, const SolidBlockSpec& bl
         }
         if ( block.open_top )
             walls.hi[dim - 1] = interior.hi[dim - 1];
-        for_each_index( walls,
-                        [&]( const std::array<std::int64_t, 3>& index )
-                        {
-                            bool inside = true;
-                            for ( int d = 0; d < dim; ++d )
-                                inside = inside && index[d] >= 0 && index[d] < interior.hi[d];
-                            if ( inside )
-                                return;
-                            lattice.position( index, x );
-                            f( x );
-                        } );
+        for_each_index( walls, [&]( const std::array<std::int64_t, 3>& index ) {
+            bool inside = true;
+            for ( int d = 0; d < dim; ++d )
+                inside = inside && index[d] >= 0 && index[d] < interior.hi[d];
+            if ( inside )
+                return;
+            lattice.position( index, x );
+            f( x );
+        } );
     }
     else if ( block.shape == "box" )
     {
@@ -141,12 +137,10 @@ void for_each_solid_block_point( const SceneSpec& spec, const SolidBlockSpec& bl
         IndexRange cells;
         for ( int d = 0; d < dim; ++d )
             cells.hi[d] = whole_cells( block.box.max[d] - block.box.min[d], dx );
-        for_each_index( cells,
-                        [&]( const std::array<std::int64_t, 3>& index )
-                        {
-                            lattice.position( index, x );
-                            f( x );
-                        } );
+        for_each_index( cells, [&]( const std::array<std::int64_t, 3>& index ) {
+            lattice.position( index, x );
+            f( x );
+        } );
     }
     else
     {
@@ -154,8 +148,7 @@ void for_each_solid_block_point( const SceneSpec& spec, const SolidBlockSpec& bl
         const double inner = block.radius;
         const double outer = block.radius + block.layers * dx;
         for_each_index( cells_around_sphere( lattice, block.center, outer ),
-                        [&]( const std::array<std::int64_t, 3>& index )
-                        {
+                        [&]( const std::array<std::int64_t, 3>& index ) {
                             lattice.position( index, x );
                             double r2 = squared_distance( x, block.center, dim );
                             if ( r2 >= inner * inner && r2 < outer * outer )
@@ -211,9 +204,7 @@ inline ParticleSet generate_particles( const SceneSpec& spec )
     for ( const FluidBlockSpec& block : spec.fluid_blocks )
     {
         scene::for_each_fluid_block_point(
-            spec, block,
-            [&]( const std::array<std::int64_t, 3>& index, const double* x )
-            {
+            spec, block, [&]( const std::array<std::int64_t, 3>& index, const double* x ) {
                 if ( dedupe )
                 {
                     std::int64_t key =
@@ -245,14 +236,12 @@ inline ParticleSet generate_particles( const SceneSpec& spec )
 
     for ( const SolidBlockSpec& block : spec.solid_blocks )
     {
-        scene::for_each_solid_block_point( spec, block,
-                                           [&]( const double* x )
-                                           {
-                                               for ( int d = 0; d < dim; ++d )
-                                                   set.solid_positions.push_back( x[d] );
-                                               set.solid_phase.push_back( block.phase );
-                                               ++set.phase_counts[block.phase];
-                                           } );
+        scene::for_each_solid_block_point( spec, block, [&]( const double* x ) {
+            for ( int d = 0; d < dim; ++d )
+                set.solid_positions.push_back( x[d] );
+            set.solid_phase.push_back( block.phase );
+            ++set.phase_counts[block.phase];
+        } );
     }
     return set;
 }

@@ -74,7 +74,10 @@ struct NumberRule
 };
 
 //! Any finite number.
-inline NumberRule any_number() { return NumberRule{}; }
+inline NumberRule any_number()
+{
+    return NumberRule{};
+}
 
 //! `x > 0`.
 inline NumberRule positive()
@@ -107,8 +110,7 @@ inline NumberRule interval( double lo, double hi, bool lo_closed, bool hi_closed
 
 //! Tag: an object whose keys are data (a map), not a fixed list.
 struct AnyKeys
-{
-};
+{};
 
 //! Reads one JSON object whose keys are known in advance.
 class ObjectReader
@@ -117,9 +119,7 @@ class ObjectReader
     //! Reads an object whose keys are data; the caller validates each key.
     ObjectReader( const nlohmann::json& object, std::string path, const std::string& source,
                   AnyKeys )
-        : _object( object )
-        , _path( std::move( path ) )
-        , _source( source )
+        : _object( object ), _path( std::move( path ) ), _source( source )
     {
         if ( !_object.is_object() )
             throw_field_error( _source, _path,
@@ -130,9 +130,7 @@ class ObjectReader
     //! JSON object holding only keys out of `allowed`.
     ObjectReader( const nlohmann::json& object, std::string path, const std::string& source,
                   std::initializer_list<const char*> allowed )
-        : _object( object )
-        , _path( std::move( path ) )
-        , _source( source )
+        : _object( object ), _path( std::move( path ) ), _source( source )
     {
         if ( !_object.is_object() )
             throw_field_error( _source, _path,
@@ -201,8 +199,8 @@ class ObjectReader
         if ( !has( key ) )
             return fallback;
         const nlohmann::json& value = _object.at( key );
-        std::string expected = "an integer in [" + std::to_string( lo ) + ", " +
-                               std::to_string( hi ) + "]";
+        std::string expected =
+            "an integer in [" + std::to_string( lo ) + ", " + std::to_string( hi ) + "]";
         bool integral = value.is_number() && std::isfinite( value.get<double>() ) &&
                         std::floor( value.get<double>() ) == value.get<double>();
         if ( !integral || value.get<double>() < lo || value.get<double>() > hi )
@@ -265,8 +263,8 @@ class ObjectReader
             fail( key, "expected " + expected + ", got " + describe_value( value ) );
         std::vector<double> result( length );
         for ( std::size_t i = 0; i < length; ++i )
-            result[i] = check_number( value[i], child_path( key ) + "[" + std::to_string( i ) + "]",
-                                      rule );
+            result[i] =
+                check_number( value[i], child_path( key ) + "[" + std::to_string( i ) + "]", rule );
         return result;
     }
 
@@ -296,12 +294,13 @@ class ObjectReader
             throw_field_error( _source, path,
                                "expected " + rule.expected + ", got " + describe_value( value ) );
         if ( !std::isfinite( value.get<double>() ) )
-            throw_field_error( _source, path, "expected " + rule.expected +
-                                                  ", got a non-finite number (out of range)" );
+            throw_field_error( _source, path,
+                               "expected " + rule.expected +
+                                   ", got a non-finite number (out of range)" );
         double x = value.get<double>();
         if ( !rule.admits( x ) )
-            throw_field_error( _source, path, "expected " + rule.expected + ", got " +
-                                                  format_number( x ) );
+            throw_field_error( _source, path,
+                               "expected " + rule.expected + ", got " + format_number( x ) );
         return x;
     }
 

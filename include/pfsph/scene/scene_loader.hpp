@@ -42,11 +42,10 @@ inline BoxSpec read_box_fields( const ObjectReader& reader, int dim )
     box.max = reader.vector( "max", dim );
     for ( int d = 0; d < dim; ++d )
         if ( !( box.max[d] > box.min[d] ) )
-            throw_field_error( reader.source(),
-                               reader.child_path( "max" ) + "[" + std::to_string( d ) + "]",
-                               "expected a number > min[" + std::to_string( d ) +
-                                   "] = " + format_number( box.min[d] ) + ", got " +
-                                   format_number( box.max[d] ) );
+            throw_field_error(
+                reader.source(), reader.child_path( "max" ) + "[" + std::to_string( d ) + "]",
+                "expected a number > min[" + std::to_string( d ) +
+                    "] = " + format_number( box.min[d] ) + ", got " + format_number( box.max[d] ) );
     return box;
 }
 
@@ -113,11 +112,11 @@ inline void read_phases( SceneSpec& spec, const ObjectReader& root )
         phase.name = reader.string( "name" );
         for ( char c : phase.name )
             if ( !( std::isalnum( static_cast<unsigned char>( c ) ) || c == '_' ) )
-                reader.fail( "name", "expected letters, digits and '_' only, got \"" +
-                                         phase.name + "\"" );
+                reader.fail( "name",
+                             "expected letters, digits and '_' only, got \"" + phase.name + "\"" );
         if ( spec.phase_index( phase.name ) >= 0 )
-            reader.fail( "name", "expected a unique phase name, got \"" + phase.name +
-                                     "\" a second time" );
+            reader.fail( "name",
+                         "expected a unique phase name, got \"" + phase.name + "\" a second time" );
         if ( !reader.has( "kind" ) )
             reader.fail( "kind", "required field missing: expected \"fluid\" | \"solid\"" );
         phase.kind = reader.choice( "kind", { "fluid", "solid" }, "" );
@@ -138,7 +137,8 @@ inline void read_interaction( SceneSpec& spec, const ObjectReader& root )
                          { "force", "k", "evaluation", "coefficients", "filter" } );
     InteractionSpec& interaction = spec.interaction;
     if ( !reader.has( "force" ) )
-        reader.fail( "force", "required field missing: expected \"none\" | \"cosine\" | \"akinci\"" );
+        reader.fail( "force",
+                     "required field missing: expected \"none\" | \"cosine\" | \"akinci\"" );
     interaction.force = reader.choice( "force", { "none", "cosine", "akinci" }, "none" );
     interaction.k = reader.number( "k", greater_than( 1.0 ), interaction.k );
     interaction.evaluation =
@@ -161,14 +161,15 @@ inline void read_interaction( SceneSpec& spec, const ObjectReader& root )
                 for ( const PhaseSpec& phase : spec.phases )
                     list += ( list.empty() ? "" : ", " ) + phase.name;
                 pairs.fail( key, "expected a key \"<phase>-<phase>\" naming two phases (phases "
-                                 "are: " + list + ")" );
+                                 "are: " +
+                                     list + ")" );
             }
             double c = pairs.number( key, non_negative() );
             std::size_t ab = a * n + b;
             std::size_t ba = b * n + a;
             if ( !given[ab].empty() && interaction.coefficients[ab] != c )
-                pairs.fail( key, "expected the same value as \"" + given[ab] + "\" = " +
-                                     format_number( interaction.coefficients[ab] ) +
+                pairs.fail( key, "expected the same value as \"" + given[ab] +
+                                     "\" = " + format_number( interaction.coefficients[ab] ) +
                                      " (the coefficient matrix is symmetric), got " +
                                      format_number( c ) );
             interaction.coefficients[ab] = interaction.coefficients[ba] = c;
@@ -198,20 +199,18 @@ inline void check_inside_domain( const SceneSpec& spec, const ObjectReader& bloc
         double hi = fluid.shape == "box" ? fluid.box.max[d] : fluid.center[d] + fluid.radius;
         std::string field = fluid.shape == "box" ? "box.min" + axis : "sphere";
         if ( lo < spec.domain.min[d] - tol )
-            throw_field_error( block.source(), block.child_path( field ),
-                               "expected " + std::string( fluid.shape == "box" ? "min" :
-                                                          "center - radius" ) +
-                                   axis + " >= domain.min" + axis + " = " +
-                                   format_number( spec.domain.min[d] ) + why + ", got " +
-                                   format_number( lo ) );
+            throw_field_error(
+                block.source(), block.child_path( field ),
+                "expected " + std::string( fluid.shape == "box" ? "min" : "center - radius" ) +
+                    axis + " >= domain.min" + axis + " = " + format_number( spec.domain.min[d] ) +
+                    why + ", got " + format_number( lo ) );
         field = fluid.shape == "box" ? "box.max" + axis : "sphere";
         if ( hi > spec.domain.max[d] + tol )
-            throw_field_error( block.source(), block.child_path( field ),
-                               "expected " + std::string( fluid.shape == "box" ? "max" :
-                                                          "center + radius" ) +
-                                   axis + " <= domain.max" + axis + " = " +
-                                   format_number( spec.domain.max[d] ) + why + ", got " +
-                                   format_number( hi ) );
+            throw_field_error(
+                block.source(), block.child_path( field ),
+                "expected " + std::string( fluid.shape == "box" ? "max" : "center + radius" ) +
+                    axis + " <= domain.max" + axis + " = " + format_number( spec.domain.max[d] ) +
+                    why + ", got " + format_number( hi ) );
     }
 }
 
@@ -222,8 +221,8 @@ inline void read_fluid_blocks( SceneSpec& spec, const ObjectReader& root )
         root.fail( "fluid_blocks", "no fluid particles: expected at least one fluid block" );
     for ( std::size_t b = 0; b < blocks.size(); ++b )
     {
-        ObjectReader reader( blocks[b], "fluid_blocks[" + std::to_string( b ) + "]",
-                             root.source(), { "phase", "box", "sphere", "velocity" } );
+        ObjectReader reader( blocks[b], "fluid_blocks[" + std::to_string( b ) + "]", root.source(),
+                             { "phase", "box", "sphere", "velocity" } );
         FluidBlockSpec block;
         block.phase = read_phase( spec, reader, true );
         block.shape = read_shape( reader, { "box", "sphere" } );
@@ -241,9 +240,9 @@ inline void read_fluid_blocks( SceneSpec& spec, const ObjectReader& root )
         check_inside_domain( spec, reader, block );
 
         const Lattice lattice = fluid_lattice( spec );
-        IndexRange bound = block.shape == "box" ?
-                               cells_inside_box( lattice, block.box ) :
-                               cells_around_sphere( lattice, block.center, block.radius );
+        IndexRange bound = block.shape == "box"
+                               ? cells_inside_box( lattice, block.box )
+                               : cells_around_sphere( lattice, block.center, block.radius );
         double estimate = 1.0;
         for ( int d = 0; d < spec.dim; ++d )
             estimate *= static_cast<double>( bound.extent( d ) );
@@ -253,9 +252,8 @@ inline void read_fluid_blocks( SceneSpec& spec, const ObjectReader& root )
                                    format_number( estimate ) +
                                    " (particle_spacing too small for this block?)" );
         std::size_t count = 0;
-        for_each_fluid_block_point( spec, block,
-                                    [&]( const std::array<std::int64_t, 3>&, const double* )
-                                    { ++count; } );
+        for_each_fluid_block_point(
+            spec, block, [&]( const std::array<std::int64_t, 3>&, const double* ) { ++count; } );
         if ( count == 0 )
             throw_field_error( root.source(), reader.path(),
                                "no fluid particles: the block holds no lattice cell at "
@@ -273,8 +271,8 @@ inline void read_solid_blocks( SceneSpec& spec, const ObjectReader& root )
     const double dx = spec.particle_spacing;
     for ( std::size_t b = 0; b < blocks.size(); ++b )
     {
-        ObjectReader reader( blocks[b], "solid_blocks[" + std::to_string( b ) + "]",
-                             root.source(), { "phase", "container", "box", "sphere_shell" } );
+        ObjectReader reader( blocks[b], "solid_blocks[" + std::to_string( b ) + "]", root.source(),
+                             { "phase", "container", "box", "sphere_shell" } );
         SolidBlockSpec block;
         block.phase = read_phase( spec, reader, false );
         block.shape = read_shape( reader, { "container", "box", "sphere_shell" } );
@@ -303,15 +301,14 @@ inline void read_solid_blocks( SceneSpec& spec, const ObjectReader& root )
             block.box = read_box( reader, "box", spec.dim );
             for ( int d = 0; d < spec.dim; ++d )
             {
-                double cells = static_cast<double>(
-                    whole_cells( block.box.max[d] - block.box.min[d], dx ) );
+                double cells =
+                    static_cast<double>( whole_cells( block.box.max[d] - block.box.min[d], dx ) );
                 if ( cells < 1.0 )
                     throw_field_error( root.source(), reader.child_path( "box" ),
                                        "expected a box at least one particle_spacing wide "
                                        "along axis " +
                                            std::to_string( d ) + ", got " +
-                                           format_number( block.box.max[d] -
-                                                          block.box.min[d] ) );
+                                           format_number( block.box.max[d] - block.box.min[d] ) );
                 estimate *= cells;
             }
         }
@@ -344,9 +341,9 @@ inline void read_time( SceneSpec& spec, const ObjectReader& root )
     time.dt_max = reader.number( "dt_max", positive(), time.dt_max );
     time.dt_min = reader.number( "dt_min", positive(), std::min( time.dt_min, time.dt_max ) );
     if ( !( time.dt_min <= time.dt_max ) )
-        reader.fail( "dt_min", "expected a number <= time.dt_max = " +
-                                   format_number( time.dt_max ) + ", got " +
-                                   format_number( time.dt_min ) );
+        reader.fail( "dt_min",
+                     "expected a number <= time.dt_max = " + format_number( time.dt_max ) +
+                         ", got " + format_number( time.dt_min ) );
     if ( reader.has( "dt" ) )
     {
         NumberRule rule = interval( 0.0, time.end, false, true );
@@ -359,9 +356,9 @@ inline void read_models( SceneSpec& spec, const ObjectReader& root )
 {
     if ( root.has( "solver" ) )
     {
-        ObjectReader reader( root.get( "solver", "an object" ), "solver", root.source(),
-                             { "id", "density_tolerance", "min_iterations", "max_iterations",
-                               "warm_start" } );
+        ObjectReader reader(
+            root.get( "solver", "an object" ), "solver", root.source(),
+            { "id", "density_tolerance", "min_iterations", "max_iterations", "warm_start" } );
         SolverSpec& solver = spec.solver;
         solver.id = reader.choice( "id", { "pcisph" }, solver.id );
         solver.density_tolerance = reader.number(
@@ -450,42 +447,43 @@ inline nlohmann::json parse_json_text( const std::string& text, const std::strin
         std::set<std::string> keys;
     };
     std::vector<Frame> frames;
-    auto path_to = [&]( const std::string& key )
-    {
+    auto path_to = [&]( const std::string& key ) {
         std::string path;
         for ( std::size_t f = 0; f + 1 < frames.size(); ++f )
-            path += frames[f].array ? "[" + std::to_string( frames[f].index ) + "]" :
-                                      ( path.empty() ? "" : "." ) + frames[f].key;
+            path += frames[f].array ? "[" + std::to_string( frames[f].index ) + "]"
+                                    : ( path.empty() ? "" : "." ) + frames[f].key;
         return path + ( path.empty() ? "" : "." ) + key;
     };
-    auto next_element = [&]()
-    {
+    auto next_element = [&]() {
         if ( !frames.empty() && frames.back().array )
             ++frames.back().index;
     };
-    nlohmann::json::parser_callback_t callback =
-        [&]( int, nlohmann::json::parse_event_t event, nlohmann::json& parsed )
-    {
+    nlohmann::json::parser_callback_t callback = [&]( int, nlohmann::json::parse_event_t event,
+                                                      nlohmann::json& parsed ) {
         using event_t = nlohmann::json::parse_event_t;
         switch ( event )
         {
-        case event_t::object_start: frames.push_back( Frame{} ); break;
-        case event_t::array_start:
-            frames.push_back( Frame{} );
-            frames.back().array = true;
-            break;
-        case event_t::key:
-            frames.back().key = parsed.get<std::string>();
-            if ( !frames.back().keys.insert( frames.back().key ).second )
-                throw_field_error( source_name, path_to( frames.back().key ),
-                                   "duplicate key (each key may appear once per object)" );
-            break;
-        case event_t::object_end:
-        case event_t::array_end:
-            frames.pop_back();
-            next_element();
-            break;
-        case event_t::value: next_element(); break;
+            case event_t::object_start:
+                frames.push_back( Frame{} );
+                break;
+            case event_t::array_start:
+                frames.push_back( Frame{} );
+                frames.back().array = true;
+                break;
+            case event_t::key:
+                frames.back().key = parsed.get<std::string>();
+                if ( !frames.back().keys.insert( frames.back().key ).second )
+                    throw_field_error( source_name, path_to( frames.back().key ),
+                                       "duplicate key (each key may appear once per object)" );
+                break;
+            case event_t::object_end:
+            case event_t::array_end:
+                frames.pop_back();
+                next_element();
+                break;
+            case event_t::value:
+                next_element();
+                break;
         }
         return true;
     };

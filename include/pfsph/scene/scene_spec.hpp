@@ -50,11 +50,11 @@ struct PhaseSpec
 //! Time integration: adaptive CFL step in [dt_min, dt_max] unless a fixed `dt` is requested.
 struct TimeSpec
 {
-    double end = 0.0;          //!< simulated time, > 0
-    double cfl = 0.4;          //!< Courant number, in (0, 1]
-    double dt_max = 1e-3;      //!< upper bound of the adaptive step
-    double dt_min = 1e-8;      //!< lower bound of the adaptive step, < dt_max
-    std::optional<double> dt;  //!< fixed step request; empty = adaptive
+    double end = 0.0;         //!< simulated time, > 0
+    double cfl = 0.4;         //!< Courant number, in (0, 1]
+    double dt_max = 1e-3;     //!< upper bound of the adaptive step
+    double dt_min = 1e-8;     //!< lower bound of the adaptive step, < dt_max
+    std::optional<double> dt; //!< fixed step request; empty = adaptive
 };
 
 //! Pressure solver parameters.
@@ -64,7 +64,7 @@ struct SolverSpec
     double density_tolerance = 0.01; //!< max relative density error, in (0, 1)
     int min_iterations = 2;          //!< 1 <= min_iterations <= max_iterations
     int max_iterations = 50;
-    bool warm_start = true;          //!< start pressures from the previous step's
+    bool warm_start = true; //!< start pressures from the previous step's
 };
 
 //! Viscosity model.
@@ -87,8 +87,8 @@ struct FilterSpec
 //! file has no `interaction` block.
 struct InteractionSpec
 {
-    std::string force = "none";            //!< "none" | "cosine" | "akinci"
-    double k = 1.4;                        //!< enlarged radius factor, > 1
+    std::string force = "none";               //!< "none" | "cosine" | "akinci"
+    double k = 1.4;                           //!< enlarged radius factor, > 1
     std::string evaluation = "per_iteration"; //!< "per_iteration" | "once_per_step"
     //! Symmetric matrix over phases, row-major, `phases.size()^2` entries, all >= 0; pairs the
     //! scene file does not name are 0. Read it through `SceneSpec::coefficient( a, b )`.
@@ -99,12 +99,12 @@ struct InteractionSpec
 //! A block of fluid particles: exactly one shape, `box` or `sphere` (a disc in 2D).
 struct FluidBlockSpec
 {
-    int phase = -1;                //!< index into `SceneSpec::phases`, a fluid phase
-    std::string shape;             //!< "box" | "sphere"
-    BoxSpec box;                   //!< shape "box"
-    std::vector<double> center;    //!< shape "sphere"
-    double radius = 0.0;           //!< shape "sphere", > 0
-    std::vector<double> velocity;  //!< initial velocity, `dim` components (zeros by default)
+    int phase = -1;               //!< index into `SceneSpec::phases`, a fluid phase
+    std::string shape;            //!< "box" | "sphere"
+    BoxSpec box;                  //!< shape "box"
+    std::vector<double> center;   //!< shape "sphere"
+    double radius = 0.0;          //!< shape "sphere", > 0
+    std::vector<double> velocity; //!< initial velocity, `dim` components (zeros by default)
 };
 
 //! A block of solid (boundary) particles: exactly one shape.
@@ -114,13 +114,13 @@ struct FluidBlockSpec
 //! - "sphere_shell": a shell of thickness `layers * particle_spacing` outside `radius`.
 struct SolidBlockSpec
 {
-    int phase = -1;              //!< index into `SceneSpec::phases`, any phase kind
-    std::string shape;           //!< "container" | "box" | "sphere_shell"
-    BoxSpec box;                 //!< "container" (interior) and "box"
-    int layers = 3;              //!< "container" and "sphere_shell", >= 1
-    bool open_top = true;        //!< "container"
-    std::vector<double> center;  //!< "sphere_shell"
-    double radius = 0.0;         //!< "sphere_shell", > 0
+    int phase = -1;             //!< index into `SceneSpec::phases`, any phase kind
+    std::string shape;          //!< "container" | "box" | "sphere_shell"
+    BoxSpec box;                //!< "container" (interior) and "box"
+    int layers = 3;             //!< "container" and "sphere_shell", >= 1
+    bool open_top = true;       //!< "container"
+    std::vector<double> center; //!< "sphere_shell"
+    double radius = 0.0;        //!< "sphere_shell", > 0
 };
 
 //! What the runner writes, and where.
@@ -137,16 +137,16 @@ struct OutputSpec
 //! A whole scene. Produced and fully validated by `parse_scene` / `load_scene`.
 struct SceneSpec
 {
-    std::string source;       //!< where it came from (file name), for messages
+    std::string source; //!< where it came from (file name), for messages
     std::string name;
-    std::string description;  //!< optional free text
-    int dim = 2;              //!< 2 or 3
-    std::string scalar = "double"; //!< "float" | "double"
-    BoxSpec domain;           //!< region the fluid may occupy; solids may lie outside it
-    double particle_spacing = 0.0; //!< dx, > 0
+    std::string description;             //!< optional free text
+    int dim = 2;                         //!< 2 or 3
+    std::string scalar = "double";       //!< "float" | "double"
+    BoxSpec domain;                      //!< region the fluid may occupy; solids may lie outside it
+    double particle_spacing = 0.0;       //!< dx, > 0
     std::string kernel = "cubic_spline"; //!< "cubic_spline" | "wendland_c2"
-    double support_factor = 2.0;   //!< h / dx, > 1
-    std::vector<double> gravity;   //!< `dim` components
+    double support_factor = 2.0;         //!< h / dx, > 1
+    std::vector<double> gravity;         //!< `dim` components
     TimeSpec time;
     SolverSpec solver;
     ViscositySpec viscosity;
