@@ -37,9 +37,14 @@ pfsph_check_version_header("${CMAKE_CURRENT_SOURCE_DIR}/include/pfsph/version.hp
 # --- dependencies ------------------------------------------------------------------------------
 # No version: Kokkos 3.4 declares SameMajorVersion compatibility, 4.x/5.x AnyNewerVersion; the
 # code checks KOKKOS_VERSION itself. Point CMake at a Kokkos with -DKokkos_ROOT=<prefix>.
-find_package(Kokkos REQUIRED)
-message(STATUS "pfsph: Kokkos ${Kokkos_VERSION} (${Kokkos_DIR}), devices: ${Kokkos_DEVICES}")
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# A parent project that builds Kokkos or Eigen itself (add_subdirectory) already has the targets.
+if(NOT TARGET Kokkos::kokkos)
+  find_package(Kokkos REQUIRED)
+  message(STATUS "pfsph: Kokkos ${Kokkos_VERSION} (${Kokkos_DIR}), devices: ${Kokkos_DEVICES}")
+endif()
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+endif()
 
 # --- the library -------------------------------------------------------------------------------
 include(GNUInstallDirs)
