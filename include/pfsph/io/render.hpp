@@ -3,7 +3,9 @@
 //! \file render.hpp
 //! A tiny rasteriser for 2D pictures of particles: anti-aliased filled discs, fluid coloured by
 //! a scalar through `sequential_color`, solid particles in grey, on a white background.
-//! 3D data can be drawn as a side projection by choosing `stride` and the two axes.
+//! 3D data can be drawn as a side projection by choosing `stride` and the two axes; in such a
+//! view a container's front and back walls cover the picture, so pass only the solids to show
+//! (fluid is drawn over solids).
 
 #include "pfsph/io/colormap.hpp"
 

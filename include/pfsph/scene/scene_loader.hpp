@@ -7,7 +7,7 @@
 //! document. Both check everything and throw `pfsph::SceneError` naming the file, the field
 //! and what was expected; a scene they return can be generated and run without further checks.
 //! Unknown keys and duplicate keys are errors; `//` and `/* */` comments are allowed in files.
-//! The schema is documented field by field in scene_spec.hpp and docs (scene files).
+//! The schema is documented field by field in scene_spec.hpp; scenes/*.json are examples.
 
 #include "pfsph/scene/generate.hpp"
 #include "pfsph/scene/json_fields.hpp"

@@ -129,7 +129,7 @@ struct OutputSpec
     std::string directory; //!< default "out/<name>"
     double interval = 0.0; //!< simulated time between frames, > 0; default end / 100
     bool vtk = true;       //!< VTK XML snapshots with a .pvd series
-    bool png = true;       //!< PNG images (default true in 2D, false in 3D)
+    bool png = true;       //!< PNG images (default true in 2D, false in 3D: a side view)
     bool csv = true;       //!< diagnostics CSV
     int image_width = 800; //!< PNG width in pixels, in [16, 16384]
 };
