@@ -20,11 +20,33 @@
 #include <pfsph/particles/particles.hpp>
 #include <pfsph/solvers/pcisph_config.hpp>
 
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pfsph
 {
+
+//! Accumulated wall time of each stage (seconds), filled when timing is enabled.
+struct StageTimes
+{
+    double neighbours = 0;   //!< cell sort, reorder, neighbour rows
+    double non_pressure = 0; //!< viscosity, gravity, interaction force, filter tensor
+    double predict = 0;      //!< predicted positions (every iteration)
+    double density = 0;      //!< predicted density and pressure update (every iteration)
+    double pressure = 0;     //!< pressure (+ per-iteration interaction) acceleration
+    double integrate = 0;    //!< time integration and motion measures
+    long long steps = 0;
+    long long iterations = 0;
+    double total() const
+    {
+        return neighbours + non_pressure + predict + density + pressure + integrate;
+    }
+};
 
 //! \tparam Dim spatial dimension (2 or 3)
 //! \tparam Scalar float (real time) or double (validation)
@@ -75,6 +97,7 @@ class PcisphSolver
         Scalar boundary_viscosity;
         vector_view x, v, a_pressure, x_pred, a_other, a_int;
         scalar_view p, density;
+        scalar_view diagonal; //!< D_i = -d theta_i / d p_i of the correction (per particle)
         index_view phase;
         matrix_view filter;
         vector_view xb;
@@ -239,6 +262,7 @@ class PcisphSolver
         _x_pred = vector_view( "pfsph::PcisphSolver::x_pred", nf );
         _a_other = vector_view( "pfsph::PcisphSolver::a_other", nf );
         _a_int = vector_view( "pfsph::PcisphSolver::a_int", nf );
+        _diagonal = scalar_view( "pfsph::PcisphSolver::diagonal", nf );
         if ( Filter::enabled )
             _filter = matrix_view( "pfsph::PcisphSolver::filter", nf );
 
@@ -286,27 +310,29 @@ class PcisphSolver
         }
         report.dt = double( dt );
 
-        report.removed = update_neighbours();
-        compute_non_pressure();
-        if ( !_config.warm_start )
-        {
-            Kokkos::deep_copy( _space, _fluid.p, Scalar( 0 ) );
-            Kokkos::deep_copy( _space, _fluid.a_pressure, vec_type::zero() );
-        }
+        report.removed = timed( _times.neighbours, [&] { return update_neighbours(); } );
+        timed( _times.non_pressure, [&] { compute_non_pressure(); return 0; } );
+        // Every step solves for its pressure from zero. (Carrying the last step's pressure over,
+        // "warm start", turns the correction into an integral controller on the density error:
+        // measured here, it pumps energy into the fluid until it leaves the container.)
+        Kokkos::deep_copy( _space, _fluid.p, Scalar( 0 ) );
+        Kokkos::deep_copy( _space, _fluid.a_pressure, vec_type::zero() );
         Scalar error = Scalar( 0 );
         int iteration = 0;
         for ( ;; )
         {
-            predict( dt );
-            error = correct_density( dt );
-            compute_pressure_acceleration();
+            timed( _times.predict, [&] { predict( dt ); return 0; } );
+            error = timed( _times.density, [&] { return correct_density( dt ); } );
+            timed( _times.pressure, [&] { compute_pressure_acceleration(); return 0; } );
             ++iteration;
             const bool converged =
                 iteration >= _config.min_iterations && error <= _config.density_tolerance;
             if ( converged || iteration >= _config.max_iterations )
                 break;
         }
-        integrate( dt );
+        timed( _times.integrate, [&] { integrate( dt ); return 0; } );
+        _times.steps += 1;
+        _times.iterations += iteration;
         report.iterations = iteration;
         report.density_error = double( error );
         report.converged = error <= _config.density_tolerance;
@@ -369,6 +395,7 @@ class PcisphSolver
         const Scalar eps = Scalar( 0.01 ) * c.h * c.h;
         const Scalar s_min = _config.filter_s_min;
         const Scalar eta = _config.filter_eta;
+        const Scalar inv_gamma = Scalar( 1 ) / _gradient_normalisation;
         Kokkos::parallel_for(
             "pfsph::PcisphSolver::compute_non_pressure",
             Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
@@ -391,6 +418,25 @@ class PcisphSolver
                         a += c.w.gradient( d, r ) * ( visc_b * c.vb( b ) * proj );
                     } );
                 c.a_other( i ) = a;
+
+                // Diagonal of the correction operator (units 1/Pa per dt^2): how much theta_i
+                // drops per unit of p_i, from i's own displacement (gf . gm) and from its
+                // fluid neighbours' (kk). gf = grad theta_i, gm = the pressure-force weights
+                // of p_i.
+                vec_type gf = vec_type::zero();
+                Scalar kk = Scalar( 0 );
+                c.fluid_rows.for_near( i, [&]( const int j ) {
+                    const vec_type d = xi - c.x( j );
+                    const vec_type g = c.w.gradient( d, norm( d ) ) * c.v0;
+                    gf += g;
+                    kk += squared_norm( g );
+                } );
+                c.solid_rows.for_near( i, [&]( const int b ) {
+                    const vec_type d = xi - c.xb( b );
+                    const vec_type g = c.w.gradient( d, norm( d ) ) * c.vb( b );
+                    gf += g;
+                } );
+                c.diagonal( i ) = ( dot( gf, gf ) + kk ) * inv_gamma / c.rest_density( c.phase( i ) );
                 if ( Force::enabled )
                 {
                     vec_type f = c.interaction( i, xi, c.x );
@@ -420,14 +466,15 @@ class PcisphSolver
             } );
     }
 
-    //! Density at the predicted positions, pressure update p += delta rho0 (theta - 1),
-    //! p >= 0. Returns the mean relative compression.
+    //! Density at the predicted positions and the pressure update
+    //! p_i += omega (theta_i - 1) / (dt^2 D_i), p_i >= 0 (relaxed Jacobi with the exact
+    //! per-particle diagonal D_i; omega = 0.5 is PCISPH's delta for a full neighbourhood).
+    //! Returns the mean relative compression.
     Scalar correct_density( Scalar dt )
     {
         const Context c = context();
         const Scalar self = c.v0 * c.w.value( Scalar( 0 ) );
-        // PCISPH stiffness: p += rho0 (theta - 1) / (2 dt^2 V0^2 K)
-        const Scalar stiffness = Scalar( 1 ) / ( Scalar( 2 ) * dt * dt * c.v0 * c.v0 * _stiffness_sum );
+        const Scalar gain = _relaxation / ( dt * dt );
         Scalar sum = Scalar( 0 );
         Kokkos::parallel_reduce(
             "pfsph::PcisphSolver::correct_density",
@@ -443,46 +490,56 @@ class PcisphSolver
                 } );
                 const Scalar err = theta - Scalar( 1 );
                 c.density( i ) = theta;
-                const Scalar p = c.p( i ) + stiffness * c.rest_density( c.phase( i ) ) * err;
-                c.p( i ) = p > Scalar( 0 ) ? p : Scalar( 0 );
+                const Scalar d = c.diagonal( i );
+                if ( d > Scalar( 0 ) )
+                {
+                    const Scalar p = c.p( i ) + gain * err / d;
+                    c.p( i ) = p > Scalar( 0 ) ? p : Scalar( 0 );
+                }
                 err_sum += err > Scalar( 0 ) ? err : Scalar( 0 );
             },
             Kokkos::Sum<Scalar>( sum ) );
         return _fluid.count > 0 ? sum / Scalar( _fluid.count ) : Scalar( 0 );
     }
 
-    //! Pressure acceleration at the predicted positions (Eq. 4 in number-density form,
-    //! Akinci boundary term), and the interaction force there when evaluated per iteration.
+    //! Pressure acceleration (Eq. 4 in number-density form, Akinci boundary term) with kernel
+    //! gradients at the step's start positions, so that the correction loop is a (projected,
+    //! relaxed) Jacobi iteration on a fixed linear operator; and the interaction force at the
+    //! predicted positions when it is evaluated per iteration.
     void compute_pressure_acceleration()
     {
         const Context c = context();
         const bool per_iteration =
             Force::enabled && _config.evaluation == InteractionEvaluation::per_iteration;
+        const Scalar inv_gamma = Scalar( 1 ) / _gradient_normalisation;
         Kokkos::parallel_for(
             "pfsph::PcisphSolver::compute_pressure_acceleration",
             Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
             KOKKOS_LAMBDA( const int i ) {
-                const vec_type xi = c.x_pred( i );
+                const vec_type xi = c.x( i );
                 const Scalar rho0 = c.rest_density( c.phase( i ) );
                 const Scalar ti = c.density( i );
                 const Scalar pi_ = c.p( i ) / ( ti * ti );
                 vec_type sum = vec_type::zero();
                 c.fluid_rows.for_near( i, [&]( const int j ) {
-                    const vec_type d = xi - c.x_pred( j );
+                    const vec_type d = xi - c.x( j );
                     const Scalar tj = c.density( j );
                     sum += c.w.gradient( d, norm( d ) ) * ( pi_ + c.p( j ) / ( tj * tj ) );
                 } );
-                vec_type a = sum * ( -c.v0 / rho0 );
+                vec_type a = sum * ( -c.v0 * inv_gamma / rho0 );
                 vec_type sum_b = vec_type::zero();
                 c.solid_rows.for_near( i, [&]( const int b ) {
                     const vec_type d = xi - c.xb( b );
                     sum_b += c.w.gradient( d, norm( d ) ) * c.vb( b );
                 } );
-                a += sum_b * ( -pi_ / rho0 );
+                // Akinci's boundary term carries p_i alone. (Mirroring the pressure into the
+                // solid, p_b = p_i, doubles it: measured here, that makes the hydrostatic tank
+                // slosh at 0.4 sqrt(g H) instead of settling.)
+                a += sum_b * ( -pi_ * inv_gamma / rho0 );
                 c.a_pressure( i ) = a;
                 if ( per_iteration )
                 {
-                    vec_type f = c.interaction( i, xi, c.x_pred );
+                    vec_type f = c.interaction( i, c.x_pred( i ), c.x_pred );
                     if ( Filter::enabled )
                         f = c.filter( i ) * f;
                     c.a_int( i ) = f;
@@ -547,8 +604,35 @@ class PcisphSolver
     Scalar support() const { return _h; }           //!< h
     Scalar interaction_radius() const { return _H; } //!< k h (h when no interaction)
     Scalar rest_volume() const { return _v0; }      //!< V0
+    //! max_k L(k)/K of the pressure update on the lattice, and the relaxation omega it implies
+    double pressure_update_spectrum() const { return _jacobi_spectrum; }
+    Scalar pressure_relaxation() const { return _relaxation; }
+    //! gamma: the lattice normalisation of the pressure gradient
+    Scalar gradient_normalisation() const { return _gradient_normalisation; }
     Scalar max_speed() const { return _max_speed; }
     const execution_space& space() const { return _space; }
+
+    //! Per-stage timing: each stage is fenced and timed (costs a fence per stage on GPUs).
+    void enable_timing( bool on ) { _timing = on; }
+    const StageTimes& stage_times() const { return _times; }
+    void reset_stage_times() { _times = StageTimes(); }
+
+    //! Neighbour pairs currently listed: within h (fluid + solid) and within k h.
+    std::pair<long long, long long> neighbour_pairs() const
+    {
+        auto fn = _fluid_rows.near, ff = _fluid_rows.far, sn = _solid_rows.near,
+             sf = _solid_rows.far;
+        long long near = 0, all = 0;
+        Kokkos::parallel_reduce(
+            "pfsph::PcisphSolver::neighbour_pairs",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            KOKKOS_LAMBDA( const int i, long long& a, long long& b ) {
+                a += fn( i ) + sn( i );
+                b += fn( i ) + ff( i ) + sn( i ) + sf( i );
+            },
+            Kokkos::Sum<long long>( near ), Kokkos::Sum<long long>( all ) );
+        return { near, all };
+    }
 
     Context context() const
     {
@@ -566,6 +650,7 @@ class PcisphSolver
         c.a_pressure = _fluid.a_pressure;
         c.p = _fluid.p;
         c.density = _fluid.density;
+        c.diagonal = _diagonal;
         c.phase = _fluid.phase;
         c.x_pred = _x_pred;
         c.a_other = _a_other;
@@ -583,14 +668,36 @@ class PcisphSolver
     }
 
   private:
+    template <class F>
+    auto timed( double& slot, F&& f )
+    {
+        if ( !_timing )
+            return f();
+        _space.fence();
+        const auto start = std::chrono::steady_clock::now();
+        auto result = f();
+        _space.fence();
+        slot += std::chrono::duration<double>( std::chrono::steady_clock::now() - start ).count();
+        return result;
+    }
+
     //! V0 = 1 / sum_lattice W and K = |sum grad W|^2 + sum |grad W|^2 on a full lattice of
-    //! spacing dx (the PCISPH prototype particle).
+    //! spacing dx (the PCISPH prototype particle), and the relaxation of the pressure update.
+    //!
+    //! The correction p_i += omega err_i / D_i is a Jacobi iteration on the operator L that maps
+    //! pressures to predicted density changes (pressure gradients at the start positions make
+    //! L fixed during a step). On a lattice L is diagonal in Fourier space,
+    //! L(k) = |sum_j sin(k.x_j) grad W(x_j)|^2 against the diagonal K; max_k L(k)/K is 2.15 (2D)
+    //! and 2.82 (3D) for the cubic spline at h = 2 dx. Jacobi converges for omega < 2 / max:
+    //! omega = min(0.5, 1.6 / max) (0.5 reproduces PCISPH's delta in the bulk). Measured: the
+    //! unrelaxed update (omega = 1) diverges after a few tens of iterations.
     void compute_lattice_constants()
     {
         const double dx = double( _config.spacing );
         const int reach = static_cast<int>( double( _h ) / dx ) + 1;
         double sum_w = 0, sum_g2 = 0;
         double sum_g[Dim] = {};
+        std::vector<std::array<double, Dim + 1>> grads; // lattice offset (units of dx), dW/dr / r
         const int kz = Dim == 3 ? reach : 0;
         for ( int a = -reach; a <= reach; ++a )
             for ( int b = -reach; b <= reach; ++b )
@@ -607,12 +714,62 @@ class PcisphSolver
                     sum_g2 += double( squared_norm( g ) );
                     for ( int k = 0; k < Dim; ++k )
                         sum_g[k] += double( g[k] );
+                    if ( r > Scalar( 0 ) && r < _h )
+                    {
+                        std::array<double, Dim + 1> entry{};
+                        entry[0] = a;
+                        entry[1] = b;
+                        if ( Dim == 3 )
+                            entry[2] = e;
+                        entry[Dim] = double( _w.derivative( r ) / r ) * dx;
+                        grads.push_back( entry );
+                    }
                 }
         double g2 = 0;
         for ( int k = 0; k < Dim; ++k )
             g2 += sum_g[k] * sum_g[k];
         _v0 = Scalar( 1.0 / sum_w );
+        // Lattice gradient normalisation gamma = -(V0 / Dim) sum_j x_ij . grad W_ij: 1 in the
+        // continuum, less on a discrete lattice (0.89 for the 2D cubic spline at h = 2 dx), so an
+        // uncorrected pressure gradient needs pressures 1/gamma too high to carry gravity.
+        // Pressure accelerations are divided by gamma; the stiffness is scaled to match.
+        double virial = 0;
+        for ( const auto& e : grads )
+        {
+            double r2 = 0;
+            for ( int d = 0; d < Dim; ++d )
+                r2 += e[d] * e[d];
+            virial += r2 * e[Dim] * dx; // x_ij . grad W_ij = r dW/dr with r = |e| dx
+        }
+        _gradient_normalisation = Scalar( -double( _v0 ) * virial / Dim );
         _stiffness_sum = Scalar( g2 + sum_g2 );
+
+        const int samples = Dim == 2 ? 64 : 24;
+        double largest = 0;
+        const int kmax3 = Dim == 3 ? samples : 0;
+        for ( int i = 0; i <= samples; ++i )
+            for ( int j = 0; j <= samples; ++j )
+                for ( int l = 0; l <= kmax3; ++l )
+                {
+                    const double kv[3] = { pi<double> * i / samples, pi<double> * j / samples,
+                                           pi<double> * l / samples };
+                    double sv[Dim] = {};
+                    for ( const auto& e : grads )
+                    {
+                        double phase = 0;
+                        for ( int d = 0; d < Dim; ++d )
+                            phase += kv[d] * e[d];
+                        const double sp = std::sin( phase ) * e[Dim];
+                        for ( int d = 0; d < Dim; ++d )
+                            sv[d] += sp * e[d];
+                    }
+                    double l2 = 0;
+                    for ( int d = 0; d < Dim; ++d )
+                        l2 += sv[d] * sv[d];
+                    largest = std::max( largest, l2 );
+                }
+        _jacobi_spectrum = largest / ( double( _stiffness_sum ) );
+        _relaxation = Scalar( std::min( 0.5, 1.6 / _jacobi_spectrum ) );
     }
 
     //! V_b = 1 / sum_k W(x_b - x_k) over solid particles (Akinci et al. 2012, Eq. 4).
@@ -623,6 +780,11 @@ class PcisphSolver
         auto offsets = _solid_bins.offsets();
         const auto grid = _grid;
         const kernel_type w = _w;
+        if ( _config.solid_volume == SolidVolume::rest )
+        {
+            Kokkos::deep_copy( vb, _v0 );
+            return;
+        }
         Kokkos::parallel_for(
             "pfsph::PcisphSolver::compute_solid_volumes",
             Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
@@ -641,7 +803,9 @@ class PcisphSolver
     config_type _config;
     std::vector<Phase> _phases;
     CoefficientMatrix _coefficients;
-    Scalar _h = 0, _H = 0, _v0 = 0, _stiffness_sum = 0;
+    Scalar _h = 0, _H = 0, _v0 = 0, _stiffness_sum = 0, _relaxation = 1;
+    Scalar _gradient_normalisation = 1;
+    double _jacobi_spectrum = 0;
     kernel_type _w{}, _w_large{};
     GridGeometry<Dim, Scalar> _grid{};
     CellBinning<Dim, Scalar, execution_space> _fluid_bins, _solid_bins;
@@ -649,6 +813,7 @@ class PcisphSolver
     solid_type _solid;
     rows_type _fluid_rows, _solid_rows;
     vector_view _x_pred, _a_other, _a_int;
+    scalar_view _diagonal;
     matrix_view _filter;
     scalar_view _rest_density;
     table_view _fluid_coupling, _solid_coupling;
@@ -656,6 +821,8 @@ class PcisphSolver
     Scalar _max_speed = 0, _max_acceleration = 0;
     bool _state_finite = true;
     int _removed_total = 0;
+    bool _timing = false;
+    StageTimes _times;
 };
 
 } // namespace pfsph

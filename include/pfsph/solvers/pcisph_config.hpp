@@ -20,6 +20,15 @@ enum class InteractionEvaluation
     once_per_step  //!< once, at the positions of the start of the step
 };
 
+//! How solid particles get their volume V_b.
+enum class SolidVolume
+{
+    akinci, //!< V_b = 1 / sum_k W_bk over solid neighbours (Akinci et al. 2012): for walls of
+            //!< one particle layer, whose missing layers it compensates
+    rest    //!< V_b = V0, the fluid's rest volume: for walls of several layers on the fluid's
+            //!< lattice (>= h / dx layers), where Akinci's volume over-counts the top layer
+};
+
 //! One phase: a fluid with a rest density, or a solid (boundary particles).
 struct Phase
 {
@@ -48,10 +57,10 @@ struct PcisphConfig
     vec_type gravity = vec_type::zero();  //!< m/s^2
     Scalar viscosity = Scalar( 0 );       //!< kinematic viscosity nu (Morris et al. 1997), m^2/s
     Scalar boundary_viscosity = Scalar( 0 ); //!< nu against solids (0: free slip)
+    SolidVolume solid_volume = SolidVolume::akinci;
     Scalar density_tolerance = Scalar( 0.01 ); //!< mean relative compression to stop at
     int min_iterations = 2;
     int max_iterations = 50;
-    bool warm_start = false;              //!< start each step from the last pressure (experimental)
     Scalar cfl = Scalar( 0.4 );           //!< dt <= cfl * dx / max|v|
     Scalar dt_max = Scalar( 1e-3 );
     Scalar dt_min = Scalar( 1e-7 );
