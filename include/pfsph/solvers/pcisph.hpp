@@ -587,6 +587,33 @@ class PcisphSolver
         _state_finite = bad == 0;
     }
 
+    //! V_b = 1 / sum_k W(x_b - x_k) over solid particles (Akinci et al. 2012, Eq. 4).
+    void compute_solid_volumes()
+    {
+        auto xb = _solid.x;
+        auto vb = _solid.volume;
+        auto offsets = _solid_bins.offsets();
+        const auto grid = _grid;
+        const kernel_type w = _w;
+        if ( _config.solid_volume == SolidVolume::rest )
+        {
+            Kokkos::deep_copy( vb, _v0 );
+            return;
+        }
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::compute_solid_volumes",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+            KOKKOS_LAMBDA( const int b ) {
+                const vec_type xi = xb( b );
+                Scalar sum = Scalar( 0 );
+                grid.for_each_row( xi, offsets, [&]( const int begin, const int end ) {
+                    for ( int k = begin; k < end; ++k )
+                        sum += w.value( norm( xi - xb( k ) ) );
+                } );
+                vb( b ) = Scalar( 1 ) / sum;
+            } );
+    }
+
     // ---- access ----
     const config_type& config() const { return _config; }
     const std::vector<Phase>& phases() const { return _phases; }
@@ -770,33 +797,6 @@ class PcisphSolver
                 }
         _jacobi_spectrum = largest / ( double( _stiffness_sum ) );
         _relaxation = Scalar( std::min( 0.5, 1.6 / _jacobi_spectrum ) );
-    }
-
-    //! V_b = 1 / sum_k W(x_b - x_k) over solid particles (Akinci et al. 2012, Eq. 4).
-    void compute_solid_volumes()
-    {
-        auto xb = _solid.x;
-        auto vb = _solid.volume;
-        auto offsets = _solid_bins.offsets();
-        const auto grid = _grid;
-        const kernel_type w = _w;
-        if ( _config.solid_volume == SolidVolume::rest )
-        {
-            Kokkos::deep_copy( vb, _v0 );
-            return;
-        }
-        Kokkos::parallel_for(
-            "pfsph::PcisphSolver::compute_solid_volumes",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
-            KOKKOS_LAMBDA( const int b ) {
-                const vec_type xi = xb( b );
-                Scalar sum = Scalar( 0 );
-                grid.for_each_row( xi, offsets, [&]( const int begin, const int end ) {
-                    for ( int k = begin; k < end; ++k )
-                        sum += w.value( norm( xi - xb( k ) ) );
-                } );
-                vb( b ) = Scalar( 1 ) / sum;
-            } );
     }
 
     execution_space _space;
