@@ -1,0 +1,560 @@
+//! Tests of the forces: the interaction shapes f(r) (paper Eq. 6 and Akinci et al. 2013), the
+//! pairwise interaction force of the solver against a brute-force sum of Eq. (3), its pairwise
+//! antisymmetry f_ij = -f_ji (total interaction force zero), antisymmetry of the pressure
+//! force, and total momentum over 50 full PCISPH steps, without and with the anisotropic
+//! filter (which breaks exact antisymmetry by design: its drift is measured). 2D and 3D,
+//! double and float (conservation bounds in float are round-off bounds, stated per test).
+
+#include "test_support.hpp"
+
+#include <pfsph/kernels/cubic_spline.hpp>
+#include <pfsph/models/anisotropic_filter.hpp>
+#include <pfsph/models/coefficients.hpp>
+#include <pfsph/models/interaction_force.hpp>
+#include <pfsph/solvers/pcisph.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace
+{
+
+using exec = Kokkos::DefaultExecutionSpace;
+using pfsph_test::tolerance;
+
+template <class T>
+class ForceTest : public ::testing::Test
+{};
+
+using ForceCases = ::testing::Types<pfsph_test::Case2d, pfsph_test::Case3d, pfsph_test::Case2f,
+                                    pfsph_test::Case3f>;
+TYPED_TEST_SUITE( ForceTest, ForceCases, pfsph_test::CaseNames );
+
+template <class Case, class Force, class Filter = pfsph::NoFilter>
+using SolverOf = pfsph::PcisphSolver<Case::dim, typename Case::scalar_type, exec,
+                                     pfsph::CubicSpline, Force, Filter>;
+
+// ---------------------------------------------------------------------------------------------
+// Shapes
+// ---------------------------------------------------------------------------------------------
+
+//! Lipschitz check: |f(r + d) - f(r)| <= L d (+ round-off) on a fine grid of [0, 1.2 H].
+template <class Force, class Scalar>
+void expect_continuous( Scalar H, double lipschitz )
+{
+    const double eps = std::numeric_limits<Scalar>::epsilon();
+    const int n = 3000;
+    for ( int k = 0; k < n; ++k )
+    {
+        const Scalar a = Scalar( 1.2 * double( H ) * k / n );
+        const Scalar b = Scalar( 1.2 * double( H ) * ( k + 1 ) / n );
+        const double jump =
+            std::fabs( double( Force::shape( b, H ) ) - double( Force::shape( a, H ) ) );
+        EXPECT_LE( jump, lipschitz / double( H ) * ( double( b ) - double( a ) ) + 8 * eps )
+            << Force::name << " jumps between q = " << a / H << " and " << b / H;
+    }
+}
+
+// Cosine (Eq. 6): f(0) = 1, repulsive (f > 0) below H/3, attractive (f < 0) between H/3 and H,
+// zero at H/3 and for r >= H, continuous (also at H, where cos(3 pi / 2) = 0).
+TYPED_TEST( ForceTest, CosineShape )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    using F = pfsph::CosineForce;
+    const double eps = std::numeric_limits<Scalar>::epsilon();
+    for ( const double h_large : { 0.05, 1.0, 7.0 } )
+    {
+        const Scalar H = Scalar( h_large );
+        EXPECT_EQ( F::shape( Scalar( 0 ), H ), Scalar( 1 ) );
+        EXPECT_NEAR( double( F::shape( H / Scalar( 3 ), H ) ), 0.0, 8 * eps );
+        EXPECT_NEAR( double( F::shape( Scalar( 2 ) * H / Scalar( 3 ), H ) ), -1.0, 8 * eps );
+        for ( const double q : { 1.0, 1.0 + 1e-6, 2.0, 1e6 } )
+            EXPECT_EQ( F::shape( Scalar( q * h_large ), H ), Scalar( 0 ) ) << "q = " << q;
+        EXPECT_NEAR( double( F::shape( Scalar( ( 1 - 1e-4 ) * h_large ), H ) ), 0.0, 1e-3 );
+        for ( int k = 1; k < 100; ++k )
+        {
+            const double q = k / 100.0;
+            const double f = double( F::shape( Scalar( q * h_large ), H ) );
+            if ( q < 1.0 / 3 - 1e-3 )
+            {
+                EXPECT_GT( f, 0.0 ) << "q = " << q;
+            }
+            else if ( q > 1.0 / 3 + 1e-3 )
+            {
+                EXPECT_LT( f, 0.0 ) << "q = " << q;
+            }
+        }
+        expect_continuous<F>( H, 1.5 * pfsph::pi<double> );
+    }
+}
+
+// Akinci et al. 2013, scaled to f(0) = 1: f = -64 C(r) / H^6. The sign change is where
+// 2 (H-r)^3 r^3 = H^6 / 64, i.e. q0 = (1 - sqrt(1 - 4 * 2^(-7/3))) / 2 = 0.27290 (not at H/2):
+// repulsive below q0, attractive from q0 to H, strongest attraction f = -1 exactly at H/2,
+// where the two branches of the spline meet continuously.
+TYPED_TEST( ForceTest, AkinciShape )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    using F = pfsph::AkinciForce;
+    const double eps = std::numeric_limits<Scalar>::epsilon();
+    const double q0 = ( 1.0 - std::sqrt( 1.0 - 4.0 * std::pow( 2.0, -7.0 / 3.0 ) ) ) / 2.0;
+    for ( const double h_large : { 0.05, 1.0, 7.0 } )
+    {
+        const Scalar H = Scalar( h_large );
+        EXPECT_NEAR( double( F::shape( Scalar( 0 ), H ) ), 1.0, 8 * eps );
+        EXPECT_NEAR( double( F::shape( Scalar( q0 * h_large ), H ) ), 0.0, 64 * eps );
+        EXPECT_NEAR( double( F::shape( Scalar( 0.5 * h_large ), H ) ), -1.0, 64 * eps );
+        for ( const double q : { 1.0, 1.0 + 1e-6, 2.0, 1e6 } )
+            EXPECT_EQ( F::shape( Scalar( q * h_large ), H ), Scalar( 0 ) ) << "q = " << q;
+        double lowest = 0;
+        for ( int k = 1; k < 1000; ++k )
+        {
+            const double q = k / 1000.0;
+            const double f = double( F::shape( Scalar( q * h_large ), H ) );
+            lowest = std::min( lowest, f );
+            if ( q < q0 - 1e-3 )
+            {
+                EXPECT_GT( f, 0.0 ) << "q = " << q;
+            }
+            else if ( q > q0 + 1e-3 )
+            {
+                EXPECT_LT( f, 0.0 ) << "q = " << q;
+            }
+        }
+        EXPECT_NEAR( lowest, -1.0, 64 * eps ) << "the minimum is at H/2";
+        // Both branches meet at H/2: values just below and just above agree.
+        const double d = tolerance<Scalar>( 1e-9, 1e-4 );
+        EXPECT_NEAR( double( F::shape( Scalar( ( 0.5 - d ) * h_large ), H ) ),
+                     double( F::shape( Scalar( ( 0.5 + d ) * h_large ), H ) ), 1e-6 );
+        expect_continuous<F>( H, 8.0 );
+    }
+}
+
+TYPED_TEST( ForceTest, NoForceIsZero )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    EXPECT_FALSE( pfsph::NoForce::enabled );
+    EXPECT_TRUE( pfsph::CosineForce::enabled );
+    EXPECT_TRUE( pfsph::AkinciForce::enabled );
+    for ( const double r : { 0.0, 0.1, 0.9, 2.0 } )
+        EXPECT_EQ( pfsph::NoForce::shape( Scalar( r ), Scalar( 1 ) ), Scalar( 0 ) );
+}
+
+// ---------------------------------------------------------------------------------------------
+// Solver: scenes and measurements
+// ---------------------------------------------------------------------------------------------
+
+//! Two fluids (rest densities 1000 and 400) and a solid phase; coefficients symmetric and
+//! scaled by 1 / (rho0 dx^Dim) so accelerations are O(10 m/s^2) in both dimensions.
+template <int Dim>
+pfsph::CoefficientMatrix three_phase_coefficients( double dx )
+{
+    const double s = 1.0 / ( 1000.0 * std::pow( dx, Dim ) );
+    return pfsph::CoefficientMatrix(
+        3, { 2.0 * s, 0.7 * s, 1.3 * s, 0.7 * s, 3.0 * s, 0.4 * s, 1.3 * s, 0.4 * s, 1.1 * s } );
+}
+
+std::vector<pfsph::Phase> three_phases()
+{
+    std::vector<pfsph::Phase> phases( 3 );
+    phases[0] = { "water", true, 1000.0 };
+    phases[1] = { "light", true, 400.0 };
+    phases[2] = { "wall", false, 0.0 };
+    return phases;
+}
+
+template <int Dim, class Scalar>
+pfsph::PcisphConfig<Dim, Scalar> base_config( double dx )
+{
+    pfsph::PcisphConfig<Dim, Scalar> config;
+    config.spacing = Scalar( dx );
+    // Small enough that the per-step cell scan stays cheap (it is O(cells) in 3D).
+    config.domain_lo = pfsph_test::constant_vec<Dim, Scalar>( -0.1 );
+    config.domain_hi = pfsph_test::constant_vec<Dim, Scalar>( 0.8 );
+    return config;
+}
+
+//! Mass of each (sorted) fluid particle: rest_density(phase) * V0.
+template <class Solver>
+std::vector<double> masses( const Solver& solver )
+{
+    const auto ph = pfsph_test::host_copy( solver.fluid().phase );
+    std::vector<double> m( solver.fluid().count );
+    for ( int i = 0; i < solver.fluid().count; ++i )
+        m[i] = solver.phases()[ph( i )].rest_density * double( solver.rest_volume() );
+    return m;
+}
+
+//! |sum_i m_i a_i| / sum_i m_i |a_i| for a per-particle vector View.
+template <int Dim, class Solver, class View>
+double relative_net( const Solver& solver, const View& a )
+{
+    const auto ah = pfsph_test::host_copy( a );
+    const auto m = masses( solver );
+    double net[3] = { 0, 0, 0 }, total = 0;
+    for ( int i = 0; i < solver.fluid().count; ++i )
+    {
+        for ( int d = 0; d < Dim; ++d )
+            net[d] += m[i] * double( ah( i )[d] );
+        total += m[i] * std::sqrt( double( pfsph::squared_norm( ah( i ) ) ) );
+    }
+    EXPECT_GT( total, 0.0 ) << "degenerate test: no force at all";
+    return std::sqrt( net[0] * net[0] + net[1] * net[1] + net[2] * net[2] ) / total;
+}
+
+// The solver's interaction acceleration equals the brute-force sum of Eq. (3),
+// a_i = sum_j c_ij m_j f(r_ij) x_ij / r_ij over fluid and solid neighbours within k h
+// (m_j = rho0_j V0 for fluid, rho0_i V_b for solid: Akinci's boundary mass), per particle.
+template <class Case, class Force>
+void check_interaction_against_brute_force()
+{
+    using Scalar = typename Case::scalar_type;
+    using vec_type = typename Case::vec_type;
+    constexpr int Dim = Case::dim;
+    using Solver = SolverOf<Case, Force>;
+    const double dx = 0.02;
+    std::mt19937 rng( 21 );
+    const auto lo = pfsph_test::constant_vec<Dim, Scalar>( 0.0 );
+    const auto hi = pfsph_test::constant_vec<Dim, Scalar>( Dim == 2 ? 0.4 : 0.2 );
+    const int n = Dim == 2 ? 400 : 1000;
+    const auto x = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n );
+    std::vector<int> phase( n );
+    for ( int i = 0; i < n; ++i )
+        phase[i] = i % 3 == 0 ? 1 : 0;
+    const std::vector<vec_type> v( n, vec_type::zero() );
+    const auto xs = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n / 4 );
+    const std::vector<int> solid_phase( xs.size(), 2 );
+    Solver solver( base_config<Dim, Scalar>( dx ), three_phases(),
+                   three_phase_coefficients<Dim>( dx ) );
+    solver.set_particles( x, v, phase, xs, solid_phase );
+    solver.update_neighbours();
+    solver.compute_non_pressure();
+
+    const int nf = solver.fluid().count;
+    const auto fx = pfsph_test::host_copy( solver.fluid().x );
+    const auto fph = pfsph_test::host_copy( solver.fluid().phase );
+    const auto sx = pfsph_test::host_copy( solver.solid().x );
+    const auto vb = pfsph_test::host_copy( solver.solid().volume );
+    const auto sph = pfsph_test::host_copy( solver.solid().phase );
+    const auto a = pfsph_test::host_copy( solver.interaction_acceleration() );
+    const auto& c = solver.coefficients();
+    const auto& phases = solver.phases();
+    const double H = double( solver.interaction_radius() );
+    const double v0 = double( solver.rest_volume() );
+    int bad = 0;
+    for ( int i = 0; i < nf; ++i )
+    {
+        double want[3] = { 0, 0, 0 }, scale = 0;
+        auto add = [&]( const vec_type& xj, double cm ) {
+            double d[3] = { 0, 0, 0 }, r2 = 0;
+            for ( int k = 0; k < Dim; ++k )
+            {
+                d[k] = double( fx( i )[k] ) - double( xj[k] );
+                r2 += d[k] * d[k];
+            }
+            const double r = std::sqrt( r2 );
+            if ( !( r > 0 ) || !( r < H ) )
+                return;
+            const double f = cm * double( Force::shape( Scalar( r ), Scalar( H ) ) ) / r;
+            for ( int k = 0; k < Dim; ++k )
+                want[k] += f * d[k];
+            scale += std::fabs( f ) * r;
+        };
+        for ( int j = 0; j < nf; ++j )
+            if ( j != i )
+                add( fx( j ), c( fph( i ), fph( j ) ) * phases[fph( j )].rest_density * v0 );
+        for ( int b = 0; b < solver.solid().count; ++b )
+            add( sx( b ), c( fph( i ), sph( b ) ) * phases[fph( i )].rest_density * vb( b ) );
+        for ( int k = 0; k < Dim; ++k )
+            if ( !( std::fabs( double( a( i )[k] ) - want[k] ) <=
+                    tolerance<Scalar>( 1e-11, 2e-5 ) * scale ) &&
+                 bad++ < 5 )
+                ADD_FAILURE() << Force::name << ": particle " << i << " component " << k
+                              << ": solver " << a( i )[k] << ", brute force " << want[k]
+                              << " (scale " << scale << ")";
+    }
+    EXPECT_EQ( bad, 0 );
+}
+
+TYPED_TEST( ForceTest, InteractionMatchesBruteForce )
+{
+    check_interaction_against_brute_force<TypeParam, pfsph::CosineForce>();
+    check_interaction_against_brute_force<TypeParam, pfsph::AkinciForce>();
+}
+
+// f_ij = -f_ji: without solids the total interaction force sum_i m_i a_int_i of a random
+// cloud of two fluid phases vanishes to round-off (relative to sum_i m_i |a_int_i|).
+template <class Case, class Force>
+double net_interaction_force()
+{
+    using Scalar = typename Case::scalar_type;
+    using vec_type = typename Case::vec_type;
+    constexpr int Dim = Case::dim;
+    const double dx = 0.02;
+    std::mt19937 rng( 22 );
+    const int n = Dim == 2 ? 600 : 1200;
+    const auto x = pfsph_test::random_cloud<Dim, Scalar>(
+        rng, pfsph_test::constant_vec<Dim, Scalar>( 0.0 ),
+        pfsph_test::constant_vec<Dim, Scalar>( Dim == 2 ? 0.5 : 0.22 ), n );
+    std::vector<int> phase( n );
+    for ( int i = 0; i < n; ++i )
+        phase[i] = i % 3 == 0 ? 1 : 0;
+    SolverOf<Case, Force> solver( base_config<Dim, Scalar>( dx ), three_phases(),
+                                  three_phase_coefficients<Dim>( dx ) );
+    solver.set_particles( x, std::vector<vec_type>( n, vec_type::zero() ), phase );
+    solver.update_neighbours();
+    solver.compute_non_pressure();
+    return relative_net<Dim>( solver, solver.interaction_acceleration() );
+}
+
+TYPED_TEST( ForceTest, InteractionForceIsAntisymmetric )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    const double bound = tolerance<Scalar>( 1e-12, 1e-5 );
+    EXPECT_LT( ( net_interaction_force<TypeParam, pfsph::CosineForce>() ), bound );
+    EXPECT_LT( ( net_interaction_force<TypeParam, pfsph::AkinciForce>() ), bound );
+}
+
+// Pressure force antisymmetry: on a compressed random cloud of two fluids of different rest
+// density, after one predict / correct_density / compute_pressure_acceleration pass, the total
+// pressure force sum_i m_i a_p_i vanishes (m_i a_p_i = -V0^2 sum_j grad W_ij (p_i/th_i^2 +
+// p_j/th_j^2) is antisymmetric in i, j for any mix of phases).
+TYPED_TEST( ForceTest, PressureForceIsAntisymmetric )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    using vec_type = typename TypeParam::vec_type;
+    constexpr int Dim = TypeParam::dim;
+    const double dx = 0.02;
+    std::mt19937 rng( 23 );
+    const int n = Dim == 2 ? 500 : 900;
+    // About 1.6 (2D) / 1.9 (3D) times the rest number density.
+    const double side = Dim == 2 ? std::sqrt( n / 1.6 ) * dx : std::cbrt( n / 1.9 ) * dx;
+    const auto x =
+        pfsph_test::random_cloud<Dim, Scalar>( rng, pfsph_test::constant_vec<Dim, Scalar>( 0.0 ),
+                                               pfsph_test::constant_vec<Dim, Scalar>( side ), n );
+    std::vector<int> phase( n );
+    for ( int i = 0; i < n; ++i )
+        phase[i] = i % 2;
+    SolverOf<TypeParam, pfsph::NoForce> solver( base_config<Dim, Scalar>( dx ), three_phases() );
+    solver.set_particles( x, std::vector<vec_type>( n, vec_type::zero() ), phase );
+    solver.update_neighbours();
+    solver.compute_non_pressure();
+    const Scalar dt = Scalar( 1e-3 );
+    solver.predict( dt );
+    const Scalar error = solver.correct_density( dt );
+    EXPECT_GT( double( error ), 0.1 ) << "the cloud should be compressed";
+    solver.compute_pressure_acceleration();
+    const auto p = pfsph_test::host_copy( solver.fluid().p );
+    int pressurised = 0;
+    for ( int i = 0; i < n; ++i )
+        pressurised += p( i ) > Scalar( 0 ) ? 1 : 0;
+    EXPECT_GT( pressurised, n / 2 );
+    EXPECT_LT( relative_net<Dim>( solver, solver.fluid().a_pressure ),
+               tolerance<Scalar>( 1e-12, 1e-5 ) );
+}
+
+// The viscous force (Morris) is antisymmetric too: gravity off, random velocities, the total
+// sum_i m_i a_other_i after compute_non_pressure() vanishes, for one fluid and for two fluids
+// of different rest density (Newton's third law does not depend on the phases).
+template <class Case>
+double net_viscous_force( bool two_phases )
+{
+    using Scalar = typename Case::scalar_type;
+    using vec_type = typename Case::vec_type;
+    constexpr int Dim = Case::dim;
+    const double dx = 0.02;
+    std::mt19937 rng( 25 );
+    const int n = Dim == 2 ? 500 : 900;
+    const auto x = pfsph_test::random_cloud<Dim, Scalar>(
+        rng, pfsph_test::constant_vec<Dim, Scalar>( 0.0 ),
+        pfsph_test::constant_vec<Dim, Scalar>( Dim == 2 ? 0.45 : 0.2 ), n );
+    std::vector<vec_type> v( n );
+    std::normal_distribution<double> g( 0.0, 0.1 );
+    for ( auto& vi : v )
+        for ( int d = 0; d < Dim; ++d )
+            vi[d] = Scalar( g( rng ) );
+    std::vector<int> phase( n );
+    for ( int i = 0; i < n; ++i )
+        phase[i] = two_phases ? i % 2 : 0;
+    auto config = base_config<Dim, Scalar>( dx );
+    config.viscosity = Scalar( 1e-3 );
+    SolverOf<Case, pfsph::NoForce> solver( config, three_phases() );
+    solver.set_particles( x, v, phase );
+    solver.update_neighbours();
+    solver.compute_non_pressure();
+    return relative_net<Dim>( solver, solver.other_acceleration() );
+}
+
+TYPED_TEST( ForceTest, ViscousForceIsAntisymmetric )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    const double bound = tolerance<Scalar>( 1e-12, 1e-5 );
+    EXPECT_LT( net_viscous_force<TypeParam>( false ), bound ) << "one fluid";
+    EXPECT_LT( net_viscous_force<TypeParam>( true ), bound )
+        << "two fluids, rest densities 1000 and 400";
+}
+
+//! A jittered block (lattice at the rest spacing dx, every point moved by up to 0.15 dx per
+//! axis: locally compressed and expanded, so pressure acts from the first step) with random
+//! velocities (sigma 0.05 m/s); phase of particle i is `phase_of(i)`. The cohesive cosine
+//! force keeps it compressed. (A blob compressed as a whole, e.g. to 0.9 dx, explodes in
+//! the first step: see test_hard_cases.cpp, CompressedStartRelaxes.)
+template <int Dim, class Scalar, class PhaseOf>
+void jittered_blob( std::mt19937& rng, double dx, std::vector<pfsph::Vec<Dim, Scalar>>& x,
+                    std::vector<pfsph::Vec<Dim, Scalar>>& v, std::vector<int>& phase,
+                    PhaseOf phase_of )
+{
+    const int m = Dim == 2 ? 16 : 7;
+    const int n3[3] = { m, m, m };
+    x = pfsph_test::jittered_block<Dim, Scalar>( rng, pfsph_test::constant_vec<Dim, Scalar>( 0.3 ),
+                                                 n3, dx, 0.15 * dx );
+    std::normal_distribution<double> g( 0.0, 0.05 );
+    v.resize( x.size() );
+    phase.resize( x.size() );
+    for ( std::size_t i = 0; i < x.size(); ++i )
+    {
+        for ( int d = 0; d < Dim; ++d )
+            v[i][d] = Scalar( g( rng ) );
+        phase[i] = phase_of( static_cast<int>( i ) );
+    }
+}
+
+struct Momentum
+{
+    double drift = 0;    //!< max over steps of |P(t) - P(0)| / sum m |v|(t)
+    double pressure = 0; //!< max over steps of sum_i m_i |a_pressure_i|
+    double max_speed = 0;
+    int steps = 0;
+    int iterations = 0; //!< PCISPH iterations over all steps
+    bool finite = true;
+};
+
+//! Runs `steps` full PCISPH steps and measures the total momentum drift.
+template <class Solver>
+Momentum run_momentum( Solver& solver, int steps )
+{
+    constexpr int Dim = Solver::dim;
+    auto momentum = [&]( double( &p )[3], double& mv ) {
+        const auto vh = pfsph_test::host_copy( solver.fluid().v );
+        const auto m = masses( solver );
+        p[0] = p[1] = p[2] = 0;
+        mv = 0;
+        for ( int i = 0; i < solver.fluid().count; ++i )
+        {
+            for ( int d = 0; d < Dim; ++d )
+                p[d] += m[i] * double( vh( i )[d] );
+            mv += m[i] * std::sqrt( double( pfsph::squared_norm( vh( i ) ) ) );
+        }
+    };
+    Momentum out;
+    double p0[3], mv0;
+    momentum( p0, mv0 );
+    const int count = solver.fluid().count;
+    for ( int s = 0; s < steps; ++s )
+    {
+        const pfsph::StepReport report = solver.step();
+        EXPECT_EQ( report.status, pfsph::StepReport::Status::ok ) << "step " << s;
+        EXPECT_EQ( solver.fluid().count, count ) << "a particle left the domain";
+        double p[3], mv;
+        momentum( p, mv );
+        const double dp =
+            std::sqrt( ( p[0] - p0[0] ) * ( p[0] - p0[0] ) + ( p[1] - p0[1] ) * ( p[1] - p0[1] ) +
+                       ( p[2] - p0[2] ) * ( p[2] - p0[2] ) );
+        out.drift = std::max( out.drift, dp / mv );
+        out.finite = out.finite && std::isfinite( dp ) && std::isfinite( mv );
+        out.max_speed = std::max( out.max_speed, report.max_speed );
+        {
+            const auto ap = pfsph_test::host_copy( solver.fluid().a_pressure );
+            const auto mass = masses( solver );
+            double sum = 0;
+            for ( int i = 0; i < solver.fluid().count; ++i )
+                sum += mass[i] * std::sqrt( double( pfsph::squared_norm( ap( i ) ) ) );
+            out.pressure = std::max( out.pressure, sum );
+        }
+        ++out.steps;
+        out.iterations += report.iterations;
+    }
+    return out;
+}
+
+//! 50 steps of a compressed blob with viscosity and the cosine interaction force, no gravity,
+//! no solids. `two_phases`: alternate rest densities 1000 / 400.
+template <class Case, class Filter>
+Momentum momentum_drift( bool two_phases, double viscosity,
+                         pfsph::InteractionEvaluation evaluation )
+{
+    using Scalar = typename Case::scalar_type;
+    constexpr int Dim = Case::dim;
+    const double dx = 0.01;
+    std::mt19937 rng( 24 );
+    std::vector<pfsph::Vec<Dim, Scalar>> x, v;
+    std::vector<int> phase;
+    jittered_blob<Dim, Scalar>( rng, dx, x, v, phase,
+                                [&]( int i ) { return two_phases ? i % 2 : 0; } );
+    auto config = base_config<Dim, Scalar>( dx );
+    config.viscosity = Scalar( viscosity );
+    config.evaluation = evaluation;
+    config.max_iterations = 20;
+    SolverOf<Case, pfsph::CosineForce, Filter> solver( config, three_phases(),
+                                                       three_phase_coefficients<Dim>( dx ) );
+    solver.set_particles( x, v, phase );
+    return run_momentum( solver, 50 );
+}
+
+// Total momentum over 50 steps without the filter: every force is pairwise antisymmetric, so
+// P(t) = P(0) to round-off. One fluid with viscosity (interaction force evaluated once per
+// step), and two fluids of different rest density without viscosity (pressure and
+// interaction forces, evaluated in every iteration).
+// Float: bound 1e-5 (round-off of velocities stored in float, summed over ~300 particles).
+TYPED_TEST( ForceTest, MomentumIsConservedWithoutFilter )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    const double bound = tolerance<Scalar>( 1e-10, 1e-5 );
+    using pfsph::InteractionEvaluation;
+    const Momentum one = momentum_drift<TypeParam, pfsph::NoFilter>(
+        false, 1e-3, InteractionEvaluation::once_per_step );
+    EXPECT_TRUE( one.finite );
+    EXPECT_LT( one.drift, bound ) << "one phase, viscous";
+    EXPECT_GT( one.max_speed, 0.05 ) << "degenerate test: nothing moves";
+    EXPECT_GT( one.pressure, 0.0 ) << "degenerate test: no pressure force";
+    const Momentum two = momentum_drift<TypeParam, pfsph::NoFilter>(
+        true, 0.0, InteractionEvaluation::per_iteration );
+    EXPECT_TRUE( two.finite );
+    EXPECT_LT( two.drift, bound ) << "two phases, inviscid";
+    EXPECT_GT( two.pressure, 0.0 ) << "degenerate test: no pressure force";
+}
+
+// Two fluids of different rest density WITH viscosity: the viscous force between phases must
+// be antisymmetric too (Newton's third law does not depend on the phases).
+TYPED_TEST( ForceTest, MomentumIsConservedWithViscosityBetweenPhases )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    const Momentum two = momentum_drift<TypeParam, pfsph::NoFilter>(
+        true, 1e-3, pfsph::InteractionEvaluation::per_iteration );
+    std::printf( "    two phases, viscous: momentum drift %.3e\n", two.drift );
+    EXPECT_TRUE( two.finite );
+    EXPECT_LT( two.drift, tolerance<Scalar>( 1e-10, 1e-5 ) );
+}
+
+// With the anisotropic filter, F_i := T_i F_i breaks f_ij = -f_ji (MODEL.md section 3): the
+// drift is measured and printed, and only bounded loosely. Measured over 50 steps (one fluid,
+// viscous, per-iteration evaluation, max |P(t) - P(0)| / sum m|v|): 2D 4.5e-3, 3D 1.7e-2,
+// double and float alike; the bound 0.1 only catches a filter that goes wrong.
+TYPED_TEST( ForceTest, MomentumDriftWithFilterIsMeasured )
+{
+    const Momentum m = momentum_drift<TypeParam, pfsph::AnisotropicFilter>(
+        false, 1e-3, pfsph::InteractionEvaluation::per_iteration );
+    std::printf( "    anisotropic filter: momentum drift %.3e over %d steps (%d iterations)\n",
+                 m.drift, m.steps, m.iterations );
+    EXPECT_TRUE( m.finite );
+    EXPECT_TRUE( std::isfinite( m.drift ) );
+    EXPECT_LT( m.drift, 0.1 );
+}
+
+} // namespace
