@@ -1,10 +1,13 @@
-//! Tests of the output layer: atomic writes, VTK XML (.vtu/.pvd) read back, CSV, PNG decoded
-//! with zlib (signature, chunk CRCs, pixels), and the rasteriser, in 2D and 3D.
+//! Tests of the output layer: atomic writes, run directories, diagnostics, VTK XML (.vtu/.pvd) read
+//! back, CSV, PNG decoded with zlib (signature, chunk CRCs, pixels), and the rasteriser, in 2D and
+//! 3D.
 
 #include "pfsph/io/atomic_file.hpp"
 #include "pfsph/io/base64.hpp"
 #include "pfsph/io/colormap.hpp"
 #include "pfsph/io/csv.hpp"
+#include "pfsph/io/diagnostics.hpp"
+#include "pfsph/io/output_directory.hpp"
 #include "pfsph/io/png.hpp"
 #include "pfsph/io/render.hpp"
 #include "pfsph/io/vtk.hpp"
@@ -12,6 +15,8 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -542,6 +547,176 @@ TEST_P( RenderTest, DrawsColouredDiscsAndGreySolids )
     std::string bytes = read_text( dir / "render.png" );
     EXPECT_EQ( decode_png( std::vector<std::uint8_t>( bytes.begin(), bytes.end() ) ).rgb,
                image.rgb );
+}
+
+// ---- diagnostics ---------------------------------------------------------------------------
+
+class DiagnosticsTest : public ::testing::TestWithParam<int>
+{};
+
+INSTANTIATE_TEST_SUITE_P( Dims, DiagnosticsTest, ::testing::Values( 2, 3 ),
+                          []( const auto& info ) { return std::to_string( info.param ) + "D"; } );
+
+TEST_P( DiagnosticsTest, KineticEnergyAndPhaseStatistics )
+{
+    const int dim = GetParam();
+    // Three particles of phase 0 (rest density 1000), one of phase 2 (500); phase 1 is empty.
+    std::vector<double> x, v;
+    const double px[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 2, 3, 1 }, { 5, 5, 5 } };
+    const double pv[4][3] = { { 1, 0, 0 }, { 0, 2, 0 }, { 0, 0, 3 }, { 1, 1, 1 } };
+    for ( int i = 0; i < 4; ++i )
+        for ( int d = 0; d < dim; ++d )
+        {
+            x.push_back( px[i][d] );
+            v.push_back( pv[i][d] );
+        }
+    const std::vector<int> phase = { 0, 0, 0, 2 };
+    const std::vector<double> rho = { 1000.0, 0.0, 500.0 };
+    const double v0 = 0.01;
+    const double v2_last = dim == 3 ? 3.0 : 2.0;
+    const double v2_third = dim == 3 ? 9.0 : 0.0;
+    EXPECT_DOUBLE_EQ( kinetic_energy( dim, 4, v.data(), phase.data(), rho, v0 ),
+                      0.5 * 1000 * v0 * ( 1 + 4 + v2_third ) + 0.5 * 500 * v0 * v2_last );
+    // float input gives the same sums
+    std::vector<float> vf( v.begin(), v.end() );
+    EXPECT_NEAR( kinetic_energy( dim, 4, vf.data(), phase.data(), rho, v0 ),
+                 kinetic_energy( dim, 4, v.data(), phase.data(), rho, v0 ), 1e-9 );
+
+    const std::vector<PhaseStatistics> stats =
+        phase_statistics( dim, 4, x.data(), v.data(), phase.data(), rho, v0 );
+    ASSERT_EQ( stats.size(), 3u );
+    EXPECT_EQ( stats[0].count, 3u );
+    EXPECT_DOUBLE_EQ( stats[0].volume, 3 * v0 );
+    EXPECT_DOUBLE_EQ( stats[0].mass, 3 * v0 * 1000 );
+    EXPECT_DOUBLE_EQ( stats[0].center_of_mass[0], 1.0 );
+    EXPECT_DOUBLE_EQ( stats[0].center_of_mass[1], 1.0 );
+    EXPECT_DOUBLE_EQ( stats[0].mean_velocity[1], 2.0 / 3.0 );
+    EXPECT_DOUBLE_EQ( stats[0].bbox_min[0], 0.0 );
+    EXPECT_DOUBLE_EQ( stats[0].bbox_max[0], 2.0 );
+    EXPECT_DOUBLE_EQ( stats[0].bbox_max[1], 3.0 );
+    if ( dim == 3 )
+        EXPECT_DOUBLE_EQ( stats[0].bbox_max[2], 1.0 );
+    else
+        EXPECT_EQ( stats[0].bbox_max[2], 0.0 ); // unused component
+    EXPECT_EQ( stats[1].count, 0u );
+    EXPECT_TRUE( std::isnan( stats[1].center_of_mass[0] ) );
+    EXPECT_TRUE( finite( stats[1], dim ) ); // empty phases are not a blow-up
+    EXPECT_EQ( stats[2].count, 1u );
+    EXPECT_DOUBLE_EQ( stats[2].center_of_mass[dim - 1], 5.0 );
+    EXPECT_TRUE( finite( stats[0], dim ) );
+
+    // A NaN velocity is caught.
+    v[1] = std::nan( "" );
+    const auto bad = phase_statistics( dim, 4, x.data(), v.data(), phase.data(), rho, v0 );
+    EXPECT_FALSE( finite( bad[0], dim ) );
+}
+
+TEST( Diagnostics, MaxDensityError )
+{
+    const std::vector<double> theta = { 0.98, 1.004, 1.012, 0.9 };
+    EXPECT_DOUBLE_EQ( max_density_error( theta.size(), theta.data() ), 1.012 - 1.0 );
+    const std::vector<float> below = { 0.9f, 0.95f };
+    EXPECT_NEAR( max_density_error( below.size(), below.data() ), -0.05, 1e-6 );
+    EXPECT_EQ( max_density_error( 0, theta.data() ), 0.0 );
+    const std::vector<double> bad = { 1.0, std::nan( "" ) };
+    EXPECT_TRUE( std::isnan( max_density_error( bad.size(), bad.data() ) ) );
+}
+
+TEST_P( DiagnosticsTest, ColumnsMatchValues )
+{
+    const int dim = GetParam();
+    const std::vector<std::string> columns = diagnostics_columns( dim, { "water", "oil" } );
+    const std::size_t per_phase = 2 + 4 * static_cast<std::size_t>( dim );
+    ASSERT_EQ( columns.size(), 8 + 2 * per_phase );
+    EXPECT_EQ( columns[0], "time" );
+    EXPECT_EQ( columns[4], "max_density_error" );
+    EXPECT_EQ( columns[7], "removed" );
+    EXPECT_EQ( columns[8], "water_count" );
+    EXPECT_EQ( columns[9], "water_volume" );
+    EXPECT_EQ( columns[10], "water_com_x" );
+    EXPECT_EQ( columns[10 + dim], "water_mean_vx" );
+    EXPECT_EQ( columns[10 + 2 * dim], "water_bbox_min_x" );
+    EXPECT_EQ( columns[10 + 4 * dim - 1], dim == 3 ? "water_bbox_max_z" : "water_bbox_max_y" );
+    EXPECT_EQ( columns[8 + per_phase], "oil_count" );
+
+    DiagnosticsRow row;
+    row.time = 0.5;
+    row.step = 7;
+    row.phases.resize( 2 );
+    row.phases[1].count = 3;
+    row.phases[1].bbox_max[dim - 1] = 2.5;
+    const std::vector<double> values = diagnostics_values( dim, row );
+    ASSERT_EQ( values.size(), columns.size() );
+    EXPECT_EQ( values[0], 0.5 );
+    EXPECT_EQ( values[1], 7.0 );
+    EXPECT_EQ( values[8 + per_phase], 3.0 );
+    EXPECT_EQ( values.back(), 2.5 );
+    EXPECT_EQ( row.first_non_finite( dim, { "water", "oil" } ), "" );
+    row.kinetic_energy = std::nan( "" );
+    EXPECT_EQ( row.first_non_finite( dim, { "water", "oil" } ), "kinetic_energy" );
+}
+
+// ---- run directories -----------------------------------------------------------------------
+
+std::vector<std::string> names_in( const fs::path& dir )
+{
+    std::vector<std::string> names;
+    for ( const auto& entry : fs::directory_iterator( dir ) )
+        names.push_back( entry.path().filename().string() );
+    std::sort( names.begin(), names.end() );
+    return names;
+}
+
+TEST( OutputDirectory, CommitReplacesAnEarlierRunAtOnce )
+{
+    fs::path dir = scratch( "rundir" );
+    fs::create_directories( dir / "out" );
+    write_file_atomic( dir / "out" / "summary.json",
+                       std::string( R"({"generator":"pfsph_run"})" ) );
+    write_file_atomic( dir / "out" / "old.txt", std::string( "old" ) );
+    {
+        OutputDirectory run( dir / "out/" ); // a trailing separator names the same directory
+        EXPECT_EQ( run.target(), dir / "out" );
+        EXPECT_EQ( run.path().parent_path(), dir );
+        EXPECT_EQ( run.path().filename().string().rfind( "out.partial-", 0 ), 0u );
+        write_file_atomic( run.path() / "new.txt", std::string( "new" ) );
+        // Until the commit, the old results stay complete.
+        EXPECT_EQ( read_text( dir / "out" / "old.txt" ), "old" );
+        run.commit();
+        EXPECT_EQ( run.path(), dir / "out" );
+    }
+    EXPECT_EQ( names_in( dir ), std::vector<std::string>{ "out" } );
+    EXPECT_EQ( names_in( dir / "out" ), std::vector<std::string>{ "new.txt" } );
+}
+
+TEST( OutputDirectory, AbandonedRunLeavesNothing )
+{
+    fs::path dir = scratch( "rundir_abandon" );
+    {
+        OutputDirectory run( dir / "a" / "b" );
+        write_file_atomic( run.path() / "frame.vtu", std::string( "partial" ) );
+    }
+    EXPECT_EQ( names_in( dir / "a" ), std::vector<std::string>{} );
+}
+
+TEST( OutputDirectory, NeverReplacesForeignFiles )
+{
+    fs::path dir = scratch( "rundir_foreign" );
+    fs::create_directories( dir / "mine" );
+    write_file_atomic( dir / "mine" / "notes.txt", std::string( "keep" ) );
+    EXPECT_THROW( OutputDirectory( dir / "mine" ), IoError );
+    write_file_atomic( dir / "mine" / "summary.json", std::string( R"({"generator":"other"})" ) );
+    EXPECT_THROW( check_replaceable( dir / "mine" ), IoError );
+    write_file_atomic( dir / "file", std::string( "x" ) );
+    EXPECT_THROW( check_replaceable( dir / "file" ), IoError );
+    EXPECT_THROW( check_replaceable( fs::current_path() ), IoError );
+    EXPECT_THROW( check_replaceable( "." ), IoError );
+    EXPECT_THROW( check_replaceable( fs::current_path().parent_path() ), IoError );
+    EXPECT_THROW( check_replaceable( "/" ), IoError );
+    EXPECT_NO_THROW( check_replaceable( dir / "new" ) );
+    fs::create_directories( dir / "empty" );
+    EXPECT_NO_THROW( check_replaceable( dir / "empty" ) );
+    EXPECT_EQ( names_in( dir ), ( std::vector<std::string>{ "empty", "file", "mine" } ) );
 }
 
 } // namespace

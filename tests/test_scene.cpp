@@ -444,6 +444,47 @@ TEST_P( SceneTest, GeometryAndTimeErrors )
     expect_error( scene, "output.image_width", "[16, 16384]" );
 }
 
+TEST_P( SceneTest, SolverSolidVolume )
+{
+    json scene = base_scene( dim() );
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).solver.solid_volume, "rest" );
+    scene["solver"] = { { "solid_volume", "akinci" } };
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).solver.solid_volume, "akinci" );
+    scene["solver"] = { { "solid_volume", "mirror" } };
+    expect_error( scene, "solver.solid_volume", "expected one of \"rest\" | \"akinci\"" );
+}
+
+TEST_P( SceneTest, RemovedWarmStartIsAnError )
+{
+    json scene = base_scene( dim() );
+    scene["solver"] = { { "id", "pcisph" }, { "warm_start", false } };
+    expect_error( scene, "solver.warm_start", "unknown key" );
+    expect_error( scene, "solver.warm_start", "removed" );
+}
+
+TEST_P( SceneTest, FilterNeedsAForce )
+{
+    json scene = base_scene( dim() );
+    scene["interaction"] = { { "force", "none" }, { "filter", { { "eta", 0.2 } } } };
+    expect_error( scene, "interaction.filter", "acts on the interaction force" );
+    scene["interaction"]["filter"]["enabled"] = false;
+    EXPECT_FALSE( pfsph::parse_scene( scene, source ).interaction.filter.enabled );
+    scene["interaction"]["force"] = "akinci";
+    scene["interaction"]["filter"]["enabled"] = true;
+    EXPECT_TRUE( pfsph::parse_scene( scene, source ).interaction.filter.enabled );
+}
+
+TEST( SceneFiles, ReadSceneDocumentAllowsChangesBeforeValidation )
+{
+    const std::string path = write_temp( "pfsph_test_scene_document.json", base_scene( 2 ).dump() );
+    json document = pfsph::read_scene_document( path );
+    document["time"]["end"] = 0.25;
+    pfsph::SceneSpec spec = pfsph::parse_scene( document, path );
+    EXPECT_DOUBLE_EQ( spec.time.end, 0.25 );
+    EXPECT_DOUBLE_EQ( spec.output.interval, 0.0025 ); // default end / 100 follows the new end
+    EXPECT_EQ( spec.source, path );
+}
+
 // ---- particle generation -------------------------------------------------------------------
 
 TEST_P( SceneTest, BoxGivesOneParticlePerCell )

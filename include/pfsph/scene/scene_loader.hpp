@@ -184,6 +184,10 @@ inline void read_interaction( SceneSpec& spec, const ObjectReader& root )
         interaction.filter.enabled = filter.boolean( "enabled", true );
         interaction.filter.eta = filter.number( "eta", interval( 0.0, 1.0, true, true ), 0.2 );
         interaction.filter.s_min = filter.number( "s_min", interval( 0.0, 1.0, false, true ), 0.5 );
+        if ( interaction.filter.enabled && interaction.force == "none" )
+            reader.fail( "filter", "the anisotropic filter acts on the interaction force: expected "
+                                   "interaction.force \"cosine\" | \"akinci\" with a filter, "
+                                   "got \"none\" (or set filter.enabled to false)" );
     }
 }
 
@@ -356,9 +360,16 @@ inline void read_models( SceneSpec& spec, const ObjectReader& root )
 {
     if ( root.has( "solver" ) )
     {
+        const nlohmann::json& solver_json = root.get( "solver", "an object" );
+        if ( solver_json.is_object() && solver_json.contains( "warm_start" ) )
+            throw_field_error( root.source(), "solver.warm_start",
+                               "unknown key (expected one of: id, density_tolerance, "
+                               "min_iterations, max_iterations, solid_volume): PCISPH warm start "
+                               "was removed from the solver (measured to be unstable); delete "
+                               "this key" );
         ObjectReader reader(
             root.get( "solver", "an object" ), "solver", root.source(),
-            { "id", "density_tolerance", "min_iterations", "max_iterations", "warm_start" } );
+            { "id", "density_tolerance", "min_iterations", "max_iterations", "solid_volume" } );
         SolverSpec& solver = spec.solver;
         solver.id = reader.choice( "id", { "pcisph" }, solver.id );
         solver.density_tolerance = reader.number(
@@ -367,7 +378,7 @@ inline void read_models( SceneSpec& spec, const ObjectReader& root )
         solver.max_iterations =
             reader.integer( "max_iterations", solver.min_iterations, 1000000,
                             std::max( solver.min_iterations, solver.max_iterations ) );
-        solver.warm_start = reader.boolean( "warm_start", solver.warm_start );
+        solver.solid_volume = reader.choice( "solid_volume", { "rest", "akinci" }, "rest" );
     }
     if ( root.has( "viscosity" ) )
     {
@@ -504,8 +515,9 @@ inline nlohmann::json parse_json_text( const std::string& text, const std::strin
 
 } // namespace scene
 
-//! Reads, parses and validates the scene file `path`.
-inline SceneSpec load_scene( const std::string& path )
+//! Reads and parses (but does not validate) the scene file `path`: the JSON document, for
+//! callers that change fields before `parse_scene` (the runner's `--end`).
+inline nlohmann::json read_scene_document( const std::string& path )
 {
     std::ifstream file( path, std::ios::binary );
     if ( !file )
@@ -514,7 +526,13 @@ inline SceneSpec load_scene( const std::string& path )
     text << file.rdbuf();
     if ( file.bad() )
         throw SceneError( path + ": cannot read scene file (" + std::strerror( errno ) + ")" );
-    return parse_scene( scene::parse_json_text( text.str(), path ), path );
+    return scene::parse_json_text( text.str(), path );
+}
+
+//! Reads, parses and validates the scene file `path`.
+inline SceneSpec load_scene( const std::string& path )
+{
+    return parse_scene( read_scene_document( path ), path );
 }
 
 } // namespace pfsph

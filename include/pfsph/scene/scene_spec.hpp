@@ -64,7 +64,11 @@ struct SolverSpec
     double density_tolerance = 0.01; //!< max relative density error, in (0, 1)
     int min_iterations = 2;          //!< 1 <= min_iterations <= max_iterations
     int max_iterations = 50;
-    bool warm_start = true; //!< start pressures from the previous step's
+    //! Volume of solid particles: "rest" (the fluid's rest volume; walls of several layers on
+    //! the fluid lattice, `layers >= support_factor`) | "akinci" (1 / sum of solid kernel
+    //! weights; walls of one layer). Every step solves for the pressure from zero (no warm
+    //! start: carrying pressures over was measured to pump energy into the fluid).
+    std::string solid_volume = "rest";
 };
 
 //! Viscosity model.

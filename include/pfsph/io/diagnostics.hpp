@@ -1,0 +1,236 @@
+#pragma once
+
+//! \file diagnostics.hpp
+//! Run diagnostics computed on the host from host arrays: kinetic energy, maximum density
+//! error and per-phase statistics (count, volume, centre of mass, mean velocity, bounding box),
+//! and the column layout of the runner's `diagnostics.csv`. Shared by the runner, benchmarks
+//! and tests; no Kokkos, no solver types.
+//!
+//! Arrays are interleaved, `dim` components per particle (`x0 y0 [z0] x1 y1 ...`), of float or
+//! double (`Real`). Phases are indices into the scene's phase table; every particle has the
+//! same rest volume `V0`, so the mass of particle i is `rest_density[phase_i] * V0`.
+//!
+//! `diagnostics.csv` columns (`diagnostics_columns`), one row per output time and one at the end:
+//! - `time` simulated time (s), `step` steps taken, `dt` the last step's time step (0 before the
+//!   first step);
+//! - `kinetic_energy` sum 0.5 m |v|^2 over the fluid (J; J/m in 2D);
+//! - `max_density_error` max over the fluid of rho_i / rho0_i - 1 (positive: compressed);
+//! - `pcisph_iterations`, `density_error` the last step's correction iterations and the
+//!   solver's mean relative compression after them;
+//! - `removed` fluid particles removed so far (they left the domain);
+//! - per fluid phase N: `N_count`, `N_volume` (count V0; m^2 in 2D), `N_com_x/y[/z]`,
+//!   `N_mean_vx/vy[/vz]`, `N_bbox_min_x/y[/z]`, `N_bbox_max_x/y[/z]`; NaN for statistics of a
+//!   phase without particles.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace pfsph
+{
+namespace io
+{
+
+//! Statistics of the particles of one phase; `dim` components used of each 3-array.
+struct PhaseStatistics
+{
+    std::size_t count = 0;
+    double volume = 0.0;           //!< count * V0
+    double mass = 0.0;             //!< count * rest_density * V0
+    double center_of_mass[3] = {}; //!< NaN when count == 0
+    double mean_velocity[3] = {};  //!< NaN when count == 0
+    double bbox_min[3] = {};       //!< NaN when count == 0
+    double bbox_max[3] = {};       //!< NaN when count == 0
+};
+
+//! Kinetic energy sum_i 0.5 m_i |v_i|^2 of `n` particles with velocities `velocities` (`dim`
+//! each), phases `phase` and masses `rest_density[phase_i] * rest_volume`.
+template <class Real>
+double kinetic_energy( int dim, std::size_t n, const Real* velocities, const int* phase,
+                       const std::vector<double>& rest_density, double rest_volume )
+{
+    double energy = 0.0;
+    for ( std::size_t i = 0; i < n; ++i )
+    {
+        double v2 = 0.0;
+        for ( int d = 0; d < dim; ++d )
+        {
+            const double v = static_cast<double>( velocities[i * dim + d] );
+            v2 += v * v;
+        }
+        energy += 0.5 * rest_density[static_cast<std::size_t>( phase[i] )] * v2;
+    }
+    return energy * rest_volume;
+}
+
+//! max_i ( relative_density_i - 1 ) over `n` relative densities rho_i / rho0_i; 0 when n == 0.
+//! A non-finite density makes the result NaN (so that it is noticed).
+template <class Real>
+double max_density_error( std::size_t n, const Real* relative_density )
+{
+    if ( n == 0 )
+        return 0.0;
+    double worst = -std::numeric_limits<double>::infinity();
+    for ( std::size_t i = 0; i < n; ++i )
+    {
+        const double e = static_cast<double>( relative_density[i] ) - 1.0;
+        if ( !std::isfinite( e ) )
+            return std::numeric_limits<double>::quiet_NaN();
+        worst = std::max( worst, e );
+    }
+    return worst;
+}
+
+//! Statistics of each of `phases` phases over `n` particles (`positions`, `velocities`: `dim`
+//! each; `phase`: index per particle); `rest_density[p] * rest_volume` is a particle's mass.
+template <class Real>
+std::vector<PhaseStatistics>
+phase_statistics( int dim, std::size_t n, const Real* positions, const Real* velocities,
+                  const int* phase, const std::vector<double>& rest_density, double rest_volume )
+{
+    const double inf = std::numeric_limits<double>::infinity();
+    const std::size_t phases = rest_density.size();
+    std::vector<PhaseStatistics> stats( phases );
+    for ( PhaseStatistics& s : stats )
+        for ( int d = 0; d < 3; ++d )
+        {
+            s.bbox_min[d] = inf;
+            s.bbox_max[d] = -inf;
+        }
+    for ( std::size_t i = 0; i < n; ++i )
+    {
+        PhaseStatistics& s = stats[static_cast<std::size_t>( phase[i] )];
+        ++s.count;
+        for ( int d = 0; d < dim; ++d )
+        {
+            const double x = static_cast<double>( positions[i * dim + d] );
+            s.center_of_mass[d] += x;
+            s.mean_velocity[d] += static_cast<double>( velocities[i * dim + d] );
+            s.bbox_min[d] = std::min( s.bbox_min[d], x );
+            s.bbox_max[d] = std::max( s.bbox_max[d], x );
+        }
+    }
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for ( std::size_t p = 0; p < phases; ++p )
+    {
+        PhaseStatistics& s = stats[p];
+        s.volume = static_cast<double>( s.count ) * rest_volume;
+        s.mass = s.volume * rest_density[p];
+        for ( int d = 0; d < 3; ++d )
+        {
+            if ( s.count == 0 || d >= dim )
+            {
+                const double fill = s.count == 0 ? nan : 0.0;
+                s.center_of_mass[d] = s.mean_velocity[d] = s.bbox_min[d] = s.bbox_max[d] = fill;
+                continue;
+            }
+            // One mass per phase: the centre of mass is the mean position.
+            s.center_of_mass[d] /= static_cast<double>( s.count );
+            s.mean_velocity[d] /= static_cast<double>( s.count );
+        }
+    }
+    return stats;
+}
+
+//! Whether every statistic of a phase with particles is finite.
+inline bool finite( const PhaseStatistics& s, int dim )
+{
+    if ( s.count == 0 )
+        return true;
+    for ( int d = 0; d < dim; ++d )
+        if ( !std::isfinite( s.center_of_mass[d] ) || !std::isfinite( s.mean_velocity[d] ) ||
+             !std::isfinite( s.bbox_min[d] ) || !std::isfinite( s.bbox_max[d] ) )
+            return false;
+    return true;
+}
+
+//! Everything one row of `diagnostics.csv` holds.
+struct DiagnosticsRow
+{
+    double time = 0.0;
+    long long step = 0;
+    double dt = 0.0;
+    double kinetic_energy = 0.0;
+    double max_density_error = 0.0;
+    int pcisph_iterations = 0;
+    double density_error = 0.0;
+    long long removed = 0;
+    std::vector<PhaseStatistics> phases; //!< of the fluid phases named in the columns, in order
+
+    //! Name of the first non-finite value ("kinetic_energy", "water_com_x", ...), or "".
+    std::string first_non_finite( int dim, const std::vector<std::string>& phase_names ) const
+    {
+        if ( !std::isfinite( time ) || !std::isfinite( dt ) )
+            return "time";
+        if ( !std::isfinite( kinetic_energy ) )
+            return "kinetic_energy";
+        if ( !std::isfinite( max_density_error ) )
+            return "max_density_error";
+        if ( !std::isfinite( density_error ) )
+            return "density_error";
+        for ( std::size_t p = 0; p < phases.size() && p < phase_names.size(); ++p )
+            if ( !finite( phases[p], dim ) )
+                return phase_names[p] + " statistics";
+        return "";
+    }
+};
+
+namespace impl
+{
+inline const char* axis_name( int d )
+{
+    return d == 0 ? "x" : d == 1 ? "y" : "z";
+}
+} // namespace impl
+
+//! Column names of `diagnostics.csv` for a run in `dim` dimensions with fluid phases
+//! `phase_names` (see the file comment).
+inline std::vector<std::string> diagnostics_columns( int dim,
+                                                     const std::vector<std::string>& phase_names )
+{
+    std::vector<std::string> columns = {
+        "time",          "step",   "dt", "kinetic_energy", "max_density_error", "pcisph_iterations",
+        "density_error", "removed" };
+    for ( const std::string& name : phase_names )
+    {
+        columns.push_back( name + "_count" );
+        columns.push_back( name + "_volume" );
+        for ( int d = 0; d < dim; ++d )
+            columns.push_back( name + "_com_" + impl::axis_name( d ) );
+        for ( int d = 0; d < dim; ++d )
+            columns.push_back( name + "_mean_v" + impl::axis_name( d ) );
+        for ( int d = 0; d < dim; ++d )
+            columns.push_back( name + "_bbox_min_" + impl::axis_name( d ) );
+        for ( int d = 0; d < dim; ++d )
+            columns.push_back( name + "_bbox_max_" + impl::axis_name( d ) );
+    }
+    return columns;
+}
+
+//! The values of `row` in the order of `diagnostics_columns( dim, ... )`.
+inline std::vector<double> diagnostics_values( int dim, const DiagnosticsRow& row )
+{
+    std::vector<double> values = { row.time,
+                                   static_cast<double>( row.step ),
+                                   row.dt,
+                                   row.kinetic_energy,
+                                   row.max_density_error,
+                                   static_cast<double>( row.pcisph_iterations ),
+                                   row.density_error,
+                                   static_cast<double>( row.removed ) };
+    for ( const PhaseStatistics& s : row.phases )
+    {
+        values.push_back( static_cast<double>( s.count ) );
+        values.push_back( s.volume );
+        for ( const double* field : { s.center_of_mass, s.mean_velocity, s.bbox_min, s.bbox_max } )
+            for ( int d = 0; d < dim; ++d )
+                values.push_back( field[d] );
+    }
+    return values;
+}
+
+} // namespace io
+} // namespace pfsph

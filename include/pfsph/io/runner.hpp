@@ -1,0 +1,753 @@
+#pragma once
+
+//! \file runner.hpp
+//! The scene runner behind `pfsph_run`: reads and validates a scene file, turns its runtime
+//! choices into template arguments once (`dispatch_scene`), runs the solver with a progress
+//! display and writes the run's outputs (frames, diagnostics, summary) into a directory that
+//! only ever holds complete results (output_directory.hpp).
+//!
+//! Outputs in the run's directory:
+//! - `particles.pvd` + `particles_NNNNNN.vtu`: fluid particles at every output time (velocity,
+//!   pressure in Pa, density in kg/m^3, phase), `solids.vtu`: the static solid particles (phase,
+//!   boundary volume);
+//! - `frame_NNNNNN.png` (2D; 3D: a side view along the second axis), fluid coloured by speed
+//!   on a fixed scale from 0 to the free-fall speed of the initial fluid height, solids grey;
+//! - `diagnostics.csv` (columns in diagnostics.hpp), a row at every output time and at the end;
+//! - `summary.json`: scene, dimension, precision, models, particles, steps, wall time, ms/step,
+//!   final time, status;
+//! - `blowup.txt` if the run blew up: it stops at the first blown-up step (or non-finite
+//!   diagnostic), keeps the frames written until then (each written after a good step) and
+//!   still moves the run into place; exit code 2.
+//!
+//! Exit codes: 0 done, 1 bad scene or I/O error (nothing written), 2 blown up, 130 interrupted
+//! (nothing written). Kokkos must be initialised by the caller.
+
+#include "pfsph/io/csv.hpp"
+#include "pfsph/io/diagnostics.hpp"
+#include "pfsph/io/output_directory.hpp"
+#include "pfsph/io/png.hpp"
+#include "pfsph/io/progress.hpp"
+#include "pfsph/io/vtk.hpp"
+#include "pfsph/kernels/cubic_spline.hpp"
+#include "pfsph/kernels/wendland.hpp"
+#include "pfsph/models/anisotropic_filter.hpp"
+#include "pfsph/models/interaction_force.hpp"
+#include "pfsph/scene/generate.hpp"
+#include "pfsph/scene/scene_loader.hpp"
+#include "pfsph/solvers/pcisph.hpp"
+#include "pfsph/version.hpp"
+
+#include <Kokkos_Core.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <numeric>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <type_traits>
+#include <vector>
+
+namespace pfsph
+{
+namespace io
+{
+
+//! Exit codes of `run_scene`.
+enum RunExit : int
+{
+    exit_done = 0,
+    exit_failure = 1,      //!< bad scene, bad options or an I/O error: nothing written
+    exit_blown_up = 2,     //!< stopped at a blow-up; the frames before it were kept
+    exit_interrupted = 130 //!< stopped by `RunnerOptions::interrupt`: nothing written
+};
+
+//! What to run and how.
+struct RunnerOptions
+{
+    std::string scene;                    //!< the scene file
+    std::optional<std::string> output;    //!< replaces the scene's output.directory
+    std::optional<double> end;            //!< replaces the scene's time.end (> 0)
+    bool quiet = false;                   //!< no progress and no notes, errors only
+    std::optional<ProgressMode> progress; //!< empty: automatic (none if quiet)
+    std::ostream* messages = nullptr;     //!< progress, notes and errors; nullptr: std::cerr
+    const volatile std::sig_atomic_t* interrupt = nullptr; //!< the run stops once it is != 0
+};
+
+//! One combination of compile-time features: a `PcisphSolver` instantiation.
+template <int Dim, class Scalar, template <int, class> class Kernel, class Force, class Filter>
+struct RunChoice
+{
+    static constexpr int dim = Dim;
+    using scalar_type = Scalar;
+    using solver_type =
+        PcisphSolver<Dim, Scalar, Kokkos::DefaultExecutionSpace, Kernel, Force, Filter>;
+
+    static const char* scalar_name()
+    {
+        return std::is_same<Scalar, float>::value ? "float" : "double";
+    }
+    static const char* kernel_name() { return Kernel<Dim, Scalar>::name; }
+
+    //! Whether `spec` asks for exactly this combination.
+    static bool matches( const SceneSpec& spec )
+    {
+        const bool filter = spec.interaction.filter.enabled && spec.interaction.force != "none";
+        return spec.dim == Dim && spec.scalar == scalar_name() && spec.kernel == kernel_name() &&
+               spec.interaction.force == Force::name && filter == Filter::enabled;
+    }
+
+    //! "2D double cubic_spline, force cosine + anisotropic filter".
+    static std::string name()
+    {
+        return std::to_string( Dim ) + "D " + scalar_name() + " " + kernel_name() + ", force " +
+               Force::name + ( Filter::enabled ? " + anisotropic filter" : "" );
+    }
+};
+
+//! The force and filter combinations of one dimension, precision and kernel.
+template <int Dim, class Scalar, template <int, class> class Kernel>
+using ForceChoices = std::tuple<RunChoice<Dim, Scalar, Kernel, NoForce, NoFilter>,
+                                RunChoice<Dim, Scalar, Kernel, CosineForce, NoFilter>,
+                                RunChoice<Dim, Scalar, Kernel, CosineForce, AnisotropicFilter>,
+                                RunChoice<Dim, Scalar, Kernel, AkinciForce, NoFilter>,
+                                RunChoice<Dim, Scalar, Kernel, AkinciForce, AnisotropicFilter>>;
+
+//! Every combination `pfsph_run` is built with: dim 2|3 x (double x cubic_spline|wendland_c2,
+//! float x cubic_spline) x force none|cosine|akinci x filter off|on (on only with a force).
+//! Float is compiled with the cubic spline only, to keep the runner's compile time down.
+using RunChoices = decltype( std::tuple_cat(
+    ForceChoices<2, double, CubicSpline>(), ForceChoices<2, double, WendlandC2>(),
+    ForceChoices<2, float, CubicSpline>(), ForceChoices<3, double, CubicSpline>(),
+    ForceChoices<3, double, WendlandC2>(), ForceChoices<3, float, CubicSpline>() ) );
+
+namespace impl
+{
+
+template <class... Choices, class Function>
+bool dispatch( std::tuple<Choices...>*, const SceneSpec& spec, Function& f, int& result )
+{
+    return ( ( Choices::matches( spec ) ? ( result = f( Choices{} ), true ) : false ) || ... );
+}
+
+template <class... Choices>
+std::string choice_names( std::tuple<Choices...>* )
+{
+    std::string names;
+    ( ( names += std::string( names.empty() ? "" : "; " ) + Choices::name() ), ... );
+    return names;
+}
+
+} // namespace impl
+
+//! Calls `f( Choice{} )` for the one `Choice` of the tuple `Choices` that `spec` asks for and
+//! returns its result; throws `SceneError` if `Choices` lacks it. The only place where the
+//! scene's model ids become template arguments.
+template <class Choices = RunChoices, class Function>
+int dispatch_scene( const SceneSpec& spec, Function&& f )
+{
+    int result = exit_failure;
+    if ( !impl::dispatch( static_cast<Choices*>( nullptr ), spec, f, result ) )
+        throw SceneError(
+            spec.source + ": this build has no solver for dim " + std::to_string( spec.dim ) +
+            ", scalar \"" + spec.scalar + "\", kernel \"" + spec.kernel +
+            "\", interaction.force \"" + spec.interaction.force + "\"" +
+            ( spec.interaction.filter.enabled ? " with the filter" : "" ) +
+            " (it has: " + impl::choice_names( static_cast<Choices*>( nullptr ) ) + ")" );
+    return result;
+}
+
+//! The solver parameters of a scene.
+template <int Dim, class Scalar>
+PcisphConfig<Dim, Scalar> pcisph_config( const SceneSpec& spec )
+{
+    auto vec = []( const std::vector<double>& values ) {
+        Vec<Dim, Scalar> v = Vec<Dim, Scalar>::zero();
+        for ( int d = 0; d < Dim; ++d )
+            v[d] = Scalar( values[d] );
+        return v;
+    };
+    PcisphConfig<Dim, Scalar> config;
+    config.spacing = Scalar( spec.particle_spacing );
+    config.support_factor = Scalar( spec.support_factor );
+    config.gravity = vec( spec.gravity );
+    const bool morris = spec.viscosity.id == "morris";
+    config.viscosity = Scalar( morris ? spec.viscosity.nu : 0.0 );
+    config.boundary_viscosity = Scalar( morris ? spec.viscosity.boundary_nu : 0.0 );
+    config.solid_volume =
+        spec.solver.solid_volume == "akinci" ? SolidVolume::akinci : SolidVolume::rest;
+    config.density_tolerance = Scalar( spec.solver.density_tolerance );
+    config.min_iterations = spec.solver.min_iterations;
+    config.max_iterations = spec.solver.max_iterations;
+    config.cfl = Scalar( spec.time.cfl );
+    config.dt_max = Scalar( spec.time.dt_max );
+    config.dt_min = Scalar( spec.time.dt_min );
+    config.interaction_radius_factor = Scalar( spec.interaction.k );
+    config.evaluation = spec.interaction.evaluation == "once_per_step"
+                            ? InteractionEvaluation::once_per_step
+                            : InteractionEvaluation::per_iteration;
+    config.filter_eta = Scalar( spec.interaction.filter.eta );
+    config.filter_s_min = Scalar( spec.interaction.filter.s_min );
+    config.domain_lo = vec( spec.domain.min );
+    config.domain_hi = vec( spec.domain.max );
+    return config;
+}
+
+//! The solver's phase table of a scene.
+inline std::vector<Phase> pcisph_phases( const SceneSpec& spec )
+{
+    std::vector<Phase> phases;
+    for ( const PhaseSpec& phase : spec.phases )
+        phases.push_back( Phase{ phase.name, phase.is_fluid(), phase.rest_density } );
+    return phases;
+}
+
+//! Reads and validates `options.scene` with the command-line replacements applied.
+inline SceneSpec load_scene_for_run( const RunnerOptions& options )
+{
+    nlohmann::json document = read_scene_document( options.scene );
+    if ( options.end )
+    {
+        if ( !( std::isfinite( *options.end ) && *options.end > 0.0 ) )
+            throw SceneError( "--end: expected a positive number of seconds, got " +
+                              scene::format_number( *options.end ) );
+        if ( document.is_object() && !document.contains( "time" ) )
+            document["time"] = nlohmann::json::object();
+        if ( document.is_object() && document["time"].is_object() )
+            document["time"]["end"] = *options.end;
+    }
+    return parse_scene( document, options.scene );
+}
+
+namespace impl
+{
+
+inline std::ostream& messages( const RunnerOptions& options )
+{
+    return options.messages != nullptr ? *options.messages : std::cerr;
+}
+
+inline std::string format( const char* pattern, double value )
+{
+    char text[64];
+    std::snprintf( text, sizeof( text ), pattern, value );
+    return text;
+}
+
+//! Host copies of the fluid state, `dim` components per vector.
+template <class Scalar>
+struct FluidSnapshot
+{
+    std::size_t count = 0;
+    std::vector<Scalar> x, v, pressure, density, relative_density;
+    std::vector<int> phase;
+};
+
+//! One run of one solver instantiation.
+template <class Solver>
+class SceneRun
+{
+    static constexpr int Dim = Solver::dim;
+    using Scalar = typename Solver::scalar_type;
+    using vec_type = typename Solver::vec_type;
+
+  public:
+    //! Builds the solver and loads the particles: every check happens here, before any output.
+    SceneRun( const SceneSpec& spec, const ParticleSet& particles, const RunnerOptions& options,
+              std::string choice )
+        : _spec( spec ),
+          _options( options ),
+          _out( messages( options ) ),
+          _choice( std::move( choice ) ),
+          _solver( make_solver( spec ) )
+    {
+        for ( const PhaseSpec& phase : spec.phases )
+            _rest_density.push_back( phase.is_fluid() ? phase.rest_density : 0.0 );
+        for ( std::size_t p = 0; p < spec.phases.size(); ++p )
+            if ( spec.phases[p].is_fluid() )
+            {
+                _fluid_phases.push_back( static_cast<int>( p ) );
+                _fluid_names.push_back( spec.phases[p].name );
+            }
+        auto vectors = [&]( const std::vector<double>& values ) {
+            std::vector<vec_type> result( values.size() / Dim );
+            for ( std::size_t i = 0; i < result.size(); ++i )
+                for ( int d = 0; d < Dim; ++d )
+                    result[i][d] = Scalar( values[i * Dim + d] );
+            return result;
+        };
+        try
+        {
+            _solver.set_particles( vectors( particles.fluid_positions ),
+                                   vectors( particles.fluid_velocities ), particles.fluid_phase,
+                                   vectors( particles.solid_positions ), particles.solid_phase );
+        }
+        catch ( const std::invalid_argument& error )
+        {
+            throw SceneError( spec.source + ": the solver rejects the particles: " + error.what() );
+        }
+        _initial_fluid = particles.fluid_count();
+        _solid_count = particles.solid_count();
+        setup_image( particles );
+    }
+
+    int execute()
+    {
+        const std::string target = _options.output ? *_options.output : _spec.output.directory;
+        OutputDirectory directory( target );
+        const std::filesystem::path dir = directory.path();
+        const ProgressMode mode = _options.progress ? *_options.progress
+                                  : _options.quiet  ? ProgressMode::none
+                                                    : automatic_progress_mode( _out );
+        if ( !_options.quiet )
+            _out << "pfsph_run: " << _spec.name << ": " << _choice << ", " << _initial_fluid
+                 << " fluid + " << _solid_count << " solid particles, end " << _spec.time.end
+                 << " s, output every " << _spec.output.interval << " s to " << target << "\n";
+
+        if ( _spec.output.vtk )
+        {
+            _series.emplace( dir, "particles" );
+            write_solids( dir / "solids.vtu" );
+        }
+        if ( _spec.output.csv )
+            _csv.emplace( dir / "diagnostics.csv", diagnostics_columns( Dim, _fluid_names ) );
+
+        ProgressDisplay progress( _out, mode );
+        const double end = _spec.time.end;
+        const double interval = _spec.output.interval;
+        const double eps = 1e-6 * std::min( interval, end );
+        const double request = _spec.time.dt ? *_spec.time.dt : _spec.time.dt_max;
+        StepReport report;
+        std::string failure = write_output( dir, 0.0, report );
+        long long next = 1;
+        auto target_of = [&]( long long k ) {
+            const double t = static_cast<double>( k ) * interval;
+            return t > end - eps ? end : t;
+        };
+        bool interrupted = false;
+        while ( failure.empty() && _solver.time() < end - eps )
+        {
+            if ( _options.interrupt != nullptr && *_options.interrupt != 0 )
+            {
+                interrupted = true;
+                break;
+            }
+            // Split the time to the next output into equal steps no longer than the stable one.
+            const double target_time = target_of( next );
+            const double remaining = target_time - _solver.time();
+            const double planned =
+                std::min( request, static_cast<double>( _solver.stable_time_step() ) );
+            const double pieces = std::max( 1.0, std::ceil( remaining / planned - 1e-9 ) );
+            const auto step_start = std::chrono::steady_clock::now();
+            report = _solver.step( Scalar( remaining / pieces ) );
+            _step_seconds +=
+                std::chrono::duration<double>( std::chrono::steady_clock::now() - step_start )
+                    .count();
+            ++_steps;
+            _iterations += report.iterations;
+            _unconverged += report.converged ? 0 : 1;
+            if ( report.status == StepReport::Status::blown_up )
+                failure = blow_up_reason( report );
+            else if ( !std::isfinite( report.density_error ) || !std::isfinite( report.dt ) )
+                failure = "non-finite density error or time step reported by the solver";
+            if ( failure.empty() && _solver.time() >= target_time - eps )
+            {
+                failure = write_output( dir, _solver.time(), report );
+                ++next;
+            }
+            progress.update( ProgressState{ _solver.time(), end, _steps, report.dt,
+                                            report.iterations, report.density_error,
+                                            static_cast<std::size_t>( _solver.fluid().count ) } );
+        }
+        progress.finish();
+        const double wall = progress.wall_seconds();
+
+        if ( interrupted )
+        {
+            _out << "pfsph_run: interrupted at t = " << _solver.time() << " s (step " << _steps
+                 << "); nothing written, " << target << " left as it was\n";
+            return exit_interrupted;
+        }
+        const bool blown_up = !failure.empty();
+        if ( blown_up )
+            write_blowup( dir / "blowup.txt", failure, report );
+        _csv.reset();
+        write_summary( dir / run_summary_file, blown_up ? "blown_up" : "ok", wall );
+        directory.commit();
+        if ( blown_up )
+        {
+            _out << "pfsph_run: BLOWN UP at t = " << _solver.time() << " s, step " << _steps << ": "
+                 << failure << "\n  kept " << _frames << " good frame(s); see "
+                 << ( std::filesystem::path( target ) / "blowup.txt" ).string() << "\n";
+            return exit_blown_up;
+        }
+        if ( !_options.quiet )
+            _out << "pfsph_run: done: " << _steps << " steps in " << format( "%.1f", wall )
+                 << " s (" << format( "%.3g", ms_per_step() ) << " ms/step), " << _frames
+                 << " frames in " << target << "\n";
+        return exit_done;
+    }
+
+  private:
+    static Solver make_solver( const SceneSpec& spec )
+    {
+        std::vector<double> c = spec.interaction.coefficients;
+        const int phases = static_cast<int>( spec.phases.size() );
+        try
+        {
+            return Solver( pcisph_config<Dim, Scalar>( spec ), pcisph_phases( spec ),
+                           CoefficientMatrix( phases, c ) );
+        }
+        catch ( const std::invalid_argument& error )
+        {
+            throw SceneError( spec.source + ": the solver rejects the scene: " + error.what() );
+        }
+    }
+
+    double ms_per_step() const { return _steps > 0 ? 1e3 * _step_seconds / _steps : 0.0; }
+
+    std::string blow_up_reason( const StepReport& report ) const
+    {
+        const double dx = _spec.particle_spacing;
+        if ( std::isfinite( report.max_speed ) && report.max_speed * _spec.time.dt_min > dx )
+            return "max speed " + format( "%.3g", report.max_speed ) +
+                   " m/s moves a particle more than the particle spacing (" + format( "%g", dx ) +
+                   " m) even in the smallest time step time.dt_min = " +
+                   format( "%g", _spec.time.dt_min ) + " s";
+        return "non-finite particle state (NaN or infinite positions or velocities)";
+    }
+
+    FluidSnapshot<Scalar> snapshot() const
+    {
+        const auto& fluid = _solver.fluid();
+        const auto x = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), fluid.x );
+        const auto v = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), fluid.v );
+        const auto p = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), fluid.p );
+        const auto rho = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), fluid.density );
+        const auto phase = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), fluid.phase );
+        FluidSnapshot<Scalar> s;
+        s.count = static_cast<std::size_t>( fluid.count );
+        s.x.resize( s.count * Dim );
+        s.v.resize( s.count * Dim );
+        s.pressure.resize( s.count );
+        s.density.resize( s.count );
+        s.relative_density.resize( s.count );
+        s.phase.resize( s.count );
+        for ( std::size_t i = 0; i < s.count; ++i )
+        {
+            for ( int d = 0; d < Dim; ++d )
+            {
+                s.x[i * Dim + d] = x( i )[d];
+                s.v[i * Dim + d] = v( i )[d];
+            }
+            s.pressure[i] = p( i );
+            s.relative_density[i] = rho( i );
+            s.phase[i] = phase( i );
+            s.density[i] = Scalar( rho( i ) * _rest_density[phase( i )] );
+        }
+        return s;
+    }
+
+    //! The first non-finite value of the snapshot, or "".
+    static std::string non_finite( const FluidSnapshot<Scalar>& s )
+    {
+        auto check = [&]( const std::vector<Scalar>& values, int components,
+                          const char* name ) -> std::string {
+            for ( std::size_t k = 0; k < values.size(); ++k )
+                if ( !std::isfinite( static_cast<double>( values[k] ) ) )
+                    return std::string( "non-finite " ) + name + " of fluid particle " +
+                           std::to_string( k / components );
+            return "";
+        };
+        for ( std::string bad :
+              { check( s.x, Dim, "position" ), check( s.v, Dim, "velocity" ),
+                check( s.pressure, 1, "pressure" ), check( s.density, 1, "density" ) } )
+            if ( !bad.empty() )
+                return bad;
+        return "";
+    }
+
+    //! Writes the frame, image and diagnostics row of the current state; returns "" or, without
+    //! writing anything, what is not finite.
+    std::string write_output( const std::filesystem::path& dir, double time,
+                              const StepReport& report )
+    {
+        const FluidSnapshot<Scalar> s = snapshot();
+        std::string bad = non_finite( s );
+        if ( !bad.empty() )
+            return bad;
+        DiagnosticsRow row;
+        row.time = time;
+        row.step = _steps;
+        row.dt = _steps > 0 ? report.dt : 0.0;
+        const double v0 = static_cast<double>( _solver.rest_volume() );
+        row.kinetic_energy =
+            kinetic_energy( Dim, s.count, s.v.data(), s.phase.data(), _rest_density, v0 );
+        row.max_density_error = max_density_error( s.count, s.relative_density.data() );
+        row.pcisph_iterations = report.iterations;
+        row.density_error = report.density_error;
+        row.removed = _solver.removed_total();
+        const std::vector<PhaseStatistics> all = phase_statistics(
+            Dim, s.count, s.x.data(), s.v.data(), s.phase.data(), _rest_density, v0 );
+        for ( int p : _fluid_phases )
+            row.phases.push_back( all[static_cast<std::size_t>( p )] );
+        bad = row.first_non_finite( Dim, _fluid_names );
+        if ( !bad.empty() )
+            return "non-finite diagnostic: " + bad;
+
+        if ( _series )
+            _series->write_frame( time, Dim, s.count, PointArray( "position", s.x.data(), Dim ),
+                                  { PointArray( "velocity", s.v.data(), Dim ),
+                                    PointArray( "pressure", s.pressure.data() ),
+                                    PointArray( "density", s.density.data() ),
+                                    PointArray( "phase", s.phase.data() ) } );
+        if ( _spec.output.png )
+            write_image( dir, s );
+        if ( _csv )
+            _csv->write_row( diagnostics_values( Dim, row ) );
+        ++_frames;
+        _last_frame_time = time;
+        return "";
+    }
+
+    void write_solids( const std::filesystem::path& path ) const
+    {
+        const auto& solid = _solver.solid();
+        const auto x = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), solid.x );
+        const auto volume =
+            Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), solid.volume );
+        const auto phase = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), solid.phase );
+        const std::size_t n = static_cast<std::size_t>( solid.count );
+        std::vector<Scalar> positions( n * Dim ), volumes( n );
+        std::vector<int> phases( n );
+        for ( std::size_t i = 0; i < n; ++i )
+        {
+            for ( int d = 0; d < Dim; ++d )
+                positions[i * Dim + d] = x( i )[d];
+            volumes[i] = volume( i );
+            phases[i] = phase( i );
+        }
+        write_vtu(
+            path, Dim, n, PointArray( "position", positions.data(), Dim ),
+            { PointArray( "phase", phases.data() ), PointArray( "volume", volumes.data() ) } );
+    }
+
+    //! The picture's frame (domain and solids), the solids drawn and the speed scale.
+    void setup_image( const ParticleSet& particles )
+    {
+        const double dx = _spec.particle_spacing;
+        for ( int d = 0; d < 3; ++d )
+        {
+            _box_min[d] = d < Dim ? _spec.domain.min[d] : 0.0;
+            _box_max[d] = d < Dim ? _spec.domain.max[d] : 0.0;
+        }
+        for ( std::size_t i = 0; i < particles.solid_count(); ++i )
+        {
+            const double* x = &particles.solid_positions[i * Dim];
+            for ( int d = 0; d < Dim; ++d )
+            {
+                _box_min[d] = std::min( _box_min[d], x[d] - 0.5 * dx );
+                _box_max[d] = std::max( _box_max[d], x[d] + 0.5 * dx );
+            }
+            // 3D side view: leave out the walls in front of and behind the fluid.
+            if ( Dim == 3 && ( x[1] < _spec.domain.min[1] || x[1] > _spec.domain.max[1] ) )
+                continue;
+            for ( int d = 0; d < 3; ++d )
+                _image_solids.push_back( d < Dim ? x[d] : 0.0 );
+        }
+        // Speed scale: the free-fall speed over the initial fluid height along gravity.
+        double g = 0.0;
+        for ( int d = 0; d < Dim; ++d )
+            g += _spec.gravity[d] * _spec.gravity[d];
+        g = std::sqrt( g );
+        double lo = 0.0, hi = 0.0, speed = 0.0;
+        for ( std::size_t i = 0; i < particles.fluid_count(); ++i )
+        {
+            double height = 0.0, v2 = 0.0;
+            for ( int d = 0; d < Dim; ++d )
+            {
+                if ( g > 0.0 )
+                    height -= particles.fluid_positions[i * Dim + d] * _spec.gravity[d] / g;
+                v2 += particles.fluid_velocities[i * Dim + d] *
+                      particles.fluid_velocities[i * Dim + d];
+            }
+            lo = i == 0 ? height : std::min( lo, height );
+            hi = i == 0 ? height : std::max( hi, height );
+            speed = std::max( speed, std::sqrt( v2 ) );
+        }
+        _speed_scale = std::max( speed, std::sqrt( 2.0 * g * ( hi - lo + dx ) ) );
+    }
+
+    void write_image( const std::filesystem::path& dir, const FluidSnapshot<Scalar>& s ) const
+    {
+        // Positions as 3 doubles each; in 3D drawn from back (large y) to front.
+        std::vector<std::size_t> order( s.count );
+        std::iota( order.begin(), order.end(), std::size_t( 0 ) );
+        if ( Dim == 3 )
+            std::sort( order.begin(), order.end(), [&]( std::size_t a, std::size_t b ) {
+                return s.x[a * Dim + 1] > s.x[b * Dim + 1];
+            } );
+        std::vector<double> positions( 3 * s.count, 0.0 ), speed( s.count );
+        for ( std::size_t k = 0; k < s.count; ++k )
+        {
+            const std::size_t i = order[k];
+            double v2 = 0.0;
+            for ( int d = 0; d < Dim; ++d )
+            {
+                positions[3 * k + d] = static_cast<double>( s.x[i * Dim + d] );
+                v2 += static_cast<double>( s.v[i * Dim + d] ) *
+                      static_cast<double>( s.v[i * Dim + d] );
+            }
+            speed[k] = std::sqrt( v2 );
+        }
+        RenderOptions options;
+        options.stride = 3;
+        options.axis_x = 0;
+        options.axis_y = Dim - 1;
+        options.value_min = 0.0;
+        options.value_max = _speed_scale; // 0: per-frame range
+        options.particle_radius = 0.55 * _spec.particle_spacing;
+        options.solid_positions = _image_solids.data();
+        options.solid_count = _image_solids.size() / 3;
+        const Image image = render_particles_2d( positions.data(), speed.data(), s.count, _box_min,
+                                                 _box_max, _spec.output.image_width, options );
+        char name[32];
+        std::snprintf( name, sizeof( name ), "frame_%06lld.png", _frames );
+        write_png( dir / name, image );
+    }
+
+    void write_blowup( const std::filesystem::path& path, const std::string& failure,
+                       const StepReport& report ) const
+    {
+        std::ostringstream text;
+        text.precision( 10 );
+        text << "pfsph_run: the run of " << _spec.source << " blew up\n"
+             << "what:            " << failure << "\n"
+             << "time:            " << _solver.time() << " s (end " << _spec.time.end << " s)\n"
+             << "step:            " << _steps << "\n"
+             << "max speed:       " << report.max_speed << " m/s\n"
+             << "max acceleration:"
+             << " " << report.max_acceleration << " m/s^2\n"
+             << "last dt:         " << report.dt << " s (dt_min " << _spec.time.dt_min
+             << ", dt_max " << _spec.time.dt_max << ")\n"
+             << "iterations:      " << report.iterations << ", density error "
+             << report.density_error << ( report.converged ? "" : " (not converged)" ) << "\n"
+             << "fluid particles: " << _solver.fluid().count << "\n"
+             << "frames kept:     " << _frames;
+        if ( _frames > 0 )
+            text << ", the last at t = " << _last_frame_time
+                 << " s (all written after good "
+                    "steps)";
+        text << "\nThe state after this step was not written. Try a smaller time.dt_max or "
+                "time.cfl, or check gravity and initial velocities.\n";
+        write_file_atomic( path, text.str() );
+    }
+
+    void write_summary( const std::filesystem::path& path, const std::string& status,
+                        double wall ) const
+    {
+        nlohmann::json summary;
+        summary["generator"] = "pfsph_run";
+        summary["pfsph_version"] = std::to_string( version_major ) + "." +
+                                   std::to_string( version_minor ) + "." +
+                                   std::to_string( version_patch );
+        summary["scene"] = _spec.name;
+        summary["scene_file"] = _spec.source;
+        summary["dim"] = Dim;
+        summary["scalar"] = std::is_same<Scalar, float>::value ? "float" : "double";
+        summary["kernel"] = _spec.kernel;
+        summary["force"] = _spec.interaction.force;
+        summary["filter"] = _spec.interaction.filter.enabled && _spec.interaction.force != "none";
+        summary["execution_space"] = Kokkos::DefaultExecutionSpace::name();
+        summary["concurrency"] = Kokkos::DefaultExecutionSpace().concurrency();
+        summary["particles"] = { { "fluid", _initial_fluid },
+                                 { "fluid_final", _solver.fluid().count },
+                                 { "solid", _solid_count } };
+        summary["steps"] = _steps;
+        summary["frames"] = _frames;
+        summary["mean_iterations"] = _steps > 0 ? static_cast<double>( _iterations ) / _steps : 0.0;
+        summary["unconverged_steps"] = _unconverged;
+        summary["wall_time_s"] = wall;
+        summary["step_time_s"] = _step_seconds;
+        summary["ms_per_step"] = ms_per_step();
+        summary["end_time_s"] = _spec.time.end;
+        summary["final_time_s"] = _solver.time();
+        summary["image_speed_scale_m_per_s"] = _speed_scale;
+        summary["status"] = status;
+        write_file_atomic( path, summary.dump( 2 ) + "\n" );
+    }
+
+    const SceneSpec& _spec;
+    const RunnerOptions& _options;
+    std::ostream& _out;
+    std::string _choice;
+    Solver _solver;
+    std::vector<double> _rest_density;     //!< per phase (0 for solids)
+    std::vector<int> _fluid_phases;        //!< indices of the fluid phases
+    std::vector<std::string> _fluid_names; //!< their names
+    std::size_t _initial_fluid = 0;
+    std::size_t _solid_count = 0;
+    std::optional<VtkSeries> _series;
+    std::optional<CsvWriter> _csv;
+    long long _steps = 0;
+    long long _iterations = 0;
+    long long _unconverged = 0;
+    long long _frames = 0;
+    double _last_frame_time = 0.0;
+    double _step_seconds = 0.0;
+    double _box_min[3] = {};
+    double _box_max[3] = {};
+    std::vector<double> _image_solids; //!< 3 components each
+    double _speed_scale = 0.0;
+};
+
+} // namespace impl
+
+//! Runs `spec` (validated, with its particles) with the solver of `Choice` (a `RunChoice`).
+template <class Choice>
+int run_scene_as( const SceneSpec& spec, const ParticleSet& particles,
+                  const RunnerOptions& options )
+{
+    impl::SceneRun<typename Choice::solver_type> run( spec, particles, options, Choice::name() );
+    return run.execute();
+}
+
+//! Reads, validates and runs `options.scene` with the one of `Choices` it asks for. Errors are
+//! printed to `options.messages`; returns a `RunExit` code.
+template <class Choices = RunChoices>
+int run_scene( const RunnerOptions& options )
+{
+    std::ostream& out = impl::messages( options );
+    try
+    {
+        const SceneSpec spec = load_scene_for_run( options );
+        const ParticleSet particles = generate_particles( spec );
+        return dispatch_scene<Choices>( spec, [&]( auto choice ) {
+            return run_scene_as<decltype( choice )>( spec, particles, options );
+        } );
+    }
+    catch ( const SceneError& error )
+    {
+        out << "pfsph_run: " << error.what() << "\n";
+    }
+    catch ( const IoError& error )
+    {
+        out << "pfsph_run: output: " << error.what() << "\n";
+    }
+    catch ( const std::exception& error )
+    {
+        out << "pfsph_run: error: " << error.what() << "\n";
+    }
+    return exit_failure;
+}
+
+} // namespace io
+} // namespace pfsph
