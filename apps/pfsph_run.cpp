@@ -19,9 +19,11 @@ namespace
 
 volatile std::sig_atomic_t interrupted = 0;
 
-extern "C" void on_interrupt( int )
+//! The first Ctrl-C asks the run to stop cleanly; a second one ends the program at once.
+extern "C" void on_interrupt( int signal )
 {
     interrupted = 1;
+    std::signal( signal, SIG_DFL );
 }
 
 const char* usage_text =
@@ -49,7 +51,7 @@ options:
   --output DIR   output directory (replaces the scene's output.directory)
   --end T        simulated end time in seconds (replaces the scene's time.end)
   --quiet        no progress display, errors only
-  --threads N    host threads (the same as --kokkos-num-threads=N)
+  --threads N    host threads (Kokkos' thread-count option)
   --help         this text
   --kokkos-...   passed to Kokkos (--kokkos-help lists them)
 
@@ -134,10 +136,7 @@ int main( int argc, char* argv[] )
             return usage_error( "one scene file only (got " + options.scene + " and " + arg + ")" );
     }
     if ( options.scene.empty() )
-    {
-        std::cerr << usage_text;
-        return pfsph::io::exit_failure;
-    }
+        return usage_error( "no scene file given" );
 
     std::vector<char*> kokkos_argv;
     for ( std::string& arg : kokkos_args )
