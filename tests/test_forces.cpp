@@ -544,8 +544,9 @@ TYPED_TEST( ForceTest, MomentumIsConservedWithViscosityBetweenPhases )
 
 // With the anisotropic filter, F_i := T_i F_i breaks f_ij = -f_ji (MODEL.md section 3): the
 // drift is measured and printed, and only bounded loosely. Measured over 50 steps (one fluid,
-// viscous, per-iteration evaluation, max |P(t) - P(0)| / sum m|v|): 2D 4.5e-3, 3D 1.7e-2,
-// double and float alike; the bound 0.1 only catches a filter that goes wrong.
+// viscous, per-iteration evaluation, max |P(t) - P(0)| / sum m|v|), double and float alike:
+// 2D 4.3e-3, 3D 2.0e-2 (core b2ba44b; 4.5e-3 / 1.7e-2 before its pressure-solver change).
+// The bound 0.1 only catches a filter that goes wrong.
 TYPED_TEST( ForceTest, MomentumDriftWithFilterIsMeasured )
 {
     const Momentum m = momentum_drift<TypeParam, pfsph::AnisotropicFilter>(
