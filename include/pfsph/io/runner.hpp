@@ -360,7 +360,8 @@ class SceneRun
                 failure = "non-finite density error or time step reported by the solver";
             if ( failure.empty() && _solver.time() >= target_time - eps )
             {
-                failure = write_output( dir, _solver.time(), report );
+                // Frames carry the nominal output time (float runs reach it to ~1e-9 s).
+                failure = write_output( dir, target_time, report );
                 ++next;
             }
             progress.update( ProgressState{ _solver.time(), end, _steps, report.dt,
