@@ -26,7 +26,7 @@ struct FluidParticles
     int count = 0;            //!< active particles: [0, count)
     vector_view x;            //!< position
     vector_view v;            //!< velocity
-    vector_view a_pressure;   //!< last pressure acceleration (warm start of PCISPH)
+    vector_view a_pressure;   //!< pressure acceleration of the last correction iteration
     scalar_view p;            //!< pressure
     scalar_view density;      //!< relative density rho_i / rho0_i (1 at rest)
     index_view phase;         //!< phase id (index into the phase table)

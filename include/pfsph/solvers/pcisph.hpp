@@ -342,7 +342,12 @@ class PcisphSolver
         const bool finite = _state_finite && is_finite( _max_speed );
         const bool unresolvable = _max_speed * _config.dt_min > _config.spacing;
         if ( !finite || unresolvable )
+        {
             report.status = StepReport::Status::blown_up;
+            report.reason = !finite ? "non-finite position or velocity"
+                                    : "max speed " + std::to_string( double( _max_speed ) ) +
+                                          " m/s moves more than dx in dt_min";
+        }
         Kokkos::Profiling::popRegion();
         return report;
     }

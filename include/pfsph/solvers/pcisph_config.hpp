@@ -121,6 +121,7 @@ struct StepReport
         blown_up //!< non-finite state or a speed that not even dt_min can resolve
     };
     Status status = Status::ok;
+    std::string reason;            //!< why the step blew up (empty when ok)
     double dt = 0;                 //!< time step taken
     bool dt_limited = false;       //!< the requested dt was reduced to the stability limit
     int iterations = 0;            //!< PCISPH correction iterations
