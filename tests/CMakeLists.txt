@@ -24,7 +24,7 @@ add_library(pfsph_test_main OBJECT test_main.cpp)
 target_link_libraries(pfsph_test_main PUBLIC Kokkos::kokkos GTest::gtest)
 target_compile_features(pfsph_test_main PUBLIC cxx_std_17)
 
-set(pfsph_test_environment "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
+set(pfsph_test_environment "OMP_PROC_BIND=false;OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
 
 file(GLOB pfsph_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 list(REMOVE_ITEM pfsph_test_sources "${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp")

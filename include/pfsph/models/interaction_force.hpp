@@ -44,7 +44,8 @@ struct CosineForce
 //! The cohesion spline of Akinci et al. 2013 with support H, scaled to be dimensionless:
 //!   C(r) = (H-r)^3 r^3              for H/2 < r <= H
 //!        = 2 (H-r)^3 r^3 - H^6/64   for 0 < r <= H/2
-//!   f(r) = -64 C(r) / H^6  (so f(0) = 1: repulsive near, attractive from r = H/2 on).
+//!   f(r) = -64 C(r) / H^6  (so f(0) = 1: repulsive near r = 0, attractive from
+//!   r = (1 - sqrt(1 - 4 * 2^(-7/3))) / 2 H = 0.2729 H on, most attractive (f = -1) at H/2).
 //! \see N. Akinci, G. Akinci, M. Teschner, "Versatile surface tension and adhesion for SPH
 //!      fluids", ACM TOG 32 (2013).
 struct AkinciForce

@@ -28,6 +28,14 @@ struct GridGeometry
     //! A grid over `[region_lo, region_hi]` with cells of edge >= `cell`, padded by one cell.
     static GridGeometry make( const vec_type& rlo, const vec_type& rhi, Scalar cell )
     {
+        return make( rlo, rhi, cell, rlo, rhi );
+    }
+
+    //! A grid over `[grid_lo, grid_hi]` (padded by one cell) that keeps only points inside
+    //! `[keep_lo, keep_hi]`, which must lie within the grid's bounds.
+    static GridGeometry make( const vec_type& rlo, const vec_type& rhi, Scalar cell,
+                              const vec_type& keep_lo, const vec_type& keep_hi )
+    {
         if ( !( cell > Scalar( 0 ) ) )
             throw std::invalid_argument( "pfsph::GridGeometry: cell size must be positive" );
         GridGeometry g{};
@@ -50,6 +58,14 @@ struct GridGeometry
                                          std::to_string( total ) +
                                          "); enlarge the cell size or shrink the domain" );
         g.cells = static_cast<int>( total );
+        for ( int d = 0; d < Dim; ++d )
+        {
+            if ( !( keep_lo[d] >= rlo[d] && keep_hi[d] <= rhi[d] && keep_hi[d] >= keep_lo[d] ) )
+                throw std::invalid_argument(
+                    "pfsph::GridGeometry: the kept region must lie inside the grid" );
+            g.region_lo[d] = keep_lo[d];
+            g.region_hi[d] = keep_hi[d];
+        }
         return g;
     }
 

@@ -197,6 +197,11 @@ class PcisphSolver
             }
         }
         Kokkos::deep_copy( _rest_density, rho_h );
+        _mixed_densities = false;
+        for ( const Phase& a : phases )
+            for ( const Phase& b : phases )
+                if ( a.fluid && b.fluid && a.rest_density != b.rest_density )
+                    _mixed_densities = true;
         Kokkos::deep_copy( _fluid_coupling, fc_h );
         Kokkos::deep_copy( _solid_coupling, sc_h );
     }
@@ -217,6 +222,21 @@ class PcisphSolver
             throw std::invalid_argument(
                 "pfsph::PcisphSolver::set_particles: solid arrays differ in length" );
         const int np = static_cast<int>( _phases.size() );
+        auto finite = []( const vec_type& x ) {
+            for ( int d = 0; d < Dim; ++d )
+                if ( !std::isfinite( double( x[d] ) ) )
+                    return false;
+            return true;
+        };
+        for ( int i = 0; i < nf; ++i )
+            if ( !finite( fluid_x[i] ) || !finite( fluid_v[i] ) )
+                throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: fluid particle " +
+                                             std::to_string( i ) +
+                                             " has a non-finite position or velocity" );
+        for ( int i = 0; i < ns; ++i )
+            if ( !finite( solid_x[i] ) )
+                throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: solid particle " +
+                                             std::to_string( i ) + " has a non-finite position" );
         for ( int i = 0; i < nf; ++i )
             if ( fluid_phase[i] < 0 || fluid_phase[i] >= np || !_phases[fluid_phase[i]].fluid )
                 throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: fluid particle " +
@@ -238,9 +258,11 @@ class PcisphSolver
                 lo[d] = pfsph::min( lo[d], x[d] );
                 hi[d] = pfsph::max( hi[d], x[d] );
             }
-        _grid = GridGeometry<Dim, Scalar>::make( lo, hi, _H );
+        // Fluid outside [domain_lo, domain_hi] is removed; solids may lie outside it.
+        _grid = GridGeometry<Dim, Scalar>::make( lo, hi, _H, _config.domain_lo, _config.domain_hi );
         _fluid_bins = CellBinning<Dim, Scalar, execution_space>( _grid );
-        _solid_bins = CellBinning<Dim, Scalar, execution_space>( _grid );
+        _solid_bins =
+            CellBinning<Dim, Scalar, execution_space>( GridGeometry<Dim, Scalar>::make( lo, hi, _H ) );
 
         _fluid = fluid_type( nf, "pfsph::fluid" );
         _fluid_buffer = fluid_type( nf, "pfsph::fluid_buffer" );
@@ -323,8 +345,18 @@ class PcisphSolver
         {
             timed( _times.predict, [&] { predict( dt ); return 0; } );
             error = timed( _times.density, [&] { return correct_density( dt ); } );
-            timed( _times.pressure, [&] { compute_pressure_acceleration(); return 0; } );
+            const Scalar a_p = timed( _times.pressure, [&] { return compute_pressure_acceleration(); } );
             ++iteration;
+            // A strongly compressed state (a bad initial condition, an impact) asks for more
+            // displacement in one step than the linearised correction can give: particles
+            // would cross (measured: a 2D block at 0.95 dx reached 2e4 m/s). The correction
+            // stops once pressure moves a particle by more than cfl dx / 4 in this step; the
+            // rest of the compression is relieved in the following steps.
+            if ( a_p * dt * dt > Scalar( 0.25 ) * _config.cfl * _config.spacing )
+            {
+                report.displacement_limited = true;
+                break;
+            }
             const bool converged =
                 iteration >= _config.min_iterations && error <= _config.density_tolerance;
             if ( converged || iteration >= _config.max_iterations )
@@ -353,14 +385,19 @@ class PcisphSolver
     }
 
     //! The stability limit for the next step: min(dt_max, cfl dx / v_max,
-    //! cfl sqrt(dx / a_max), 0.125 h^2 / nu), never below dt_min.
+    //! cfl/2 sqrt(dx / max(a_max, |g|)), 0.125 h^2 / nu), never below dt_min. The force term
+    //! keeps a step's own displacement a dt^2 below cfl dx / 4, the correction's limit.
     Scalar stable_time_step() const
     {
         Scalar dt = _config.dt_max;
         if ( _max_speed > Scalar( 0 ) )
             dt = pfsph::min( dt, _config.cfl * _config.spacing / _max_speed );
-        if ( _max_acceleration > Scalar( 0 ) )
-            dt = pfsph::min( dt, _config.cfl * kmath::sqrt( _config.spacing / _max_acceleration ) );
+        // Gravity bounds the acceleration from below: before the first step nothing has been
+        // measured yet, and a resting fluid accelerates at least as fast as it falls.
+        const Scalar a_max = pfsph::max( _max_acceleration, norm( _config.gravity ) );
+        if ( a_max > Scalar( 0 ) )
+            dt = pfsph::min( dt, Scalar( 0.5 ) * _config.cfl *
+                                     kmath::sqrt( _config.spacing / a_max ) );
         const Scalar nu = pfsph::max( _config.viscosity, _config.boundary_viscosity );
         if ( nu > Scalar( 0 ) )
             dt = pfsph::min( dt, Scalar( 0.125 ) * _h * _h / nu );
@@ -401,6 +438,7 @@ class PcisphSolver
         const Scalar s_min = _config.filter_s_min;
         const Scalar eta = _config.filter_eta;
         const Scalar inv_gamma = Scalar( 1 ) / _gradient_normalisation;
+        const bool multiphase = _mixed_densities;
         Kokkos::parallel_for(
             "pfsph::PcisphSolver::compute_non_pressure",
             Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
@@ -409,12 +447,22 @@ class PcisphSolver
                 const vec_type vi = c.v( i );
                 vec_type a = c.gravity;
                 if ( visc > Scalar( 0 ) )
+                {
+                    // Between phases of different rest density the pair term is weighted by
+                    // 2 m_j / (m_i + m_j), so that m_i a_ij = -m_j a_ji (momentum conserved).
+                    const Scalar rho_i = c.rest_density( c.phase( i ) );
                     c.fluid_rows.for_near( i, [&]( const int j ) {
                         const vec_type d = xi - c.x( j );
                         const Scalar r = norm( d );
-                        const Scalar proj = dot( vi - c.v( j ), d ) / ( r * r + eps );
+                        Scalar proj = dot( vi - c.v( j ), d ) / ( r * r + eps );
+                        if ( multiphase )
+                        {
+                            const Scalar rho_j = c.rest_density( c.phase( j ) );
+                            proj *= Scalar( 2 ) * rho_j / ( rho_i + rho_j );
+                        }
                         a += c.w.gradient( d, r ) * ( visc * proj );
                     } );
+                }
                 if ( visc_b > Scalar( 0 ) )
                     c.solid_rows.for_near( i, [&]( const int b ) {
                         const vec_type d = xi - c.xb( b );
@@ -511,16 +559,18 @@ class PcisphSolver
     //! gradients at the step's start positions, so that the correction loop is a (projected,
     //! relaxed) Jacobi iteration on a fixed linear operator; and the interaction force at the
     //! predicted positions when it is evaluated per iteration.
-    void compute_pressure_acceleration()
+    //! Returns the largest pressure acceleration.
+    Scalar compute_pressure_acceleration()
     {
         const Context c = context();
+        Scalar largest = Scalar( 0 );
         const bool per_iteration =
             Force::enabled && _config.evaluation == InteractionEvaluation::per_iteration;
         const Scalar inv_gamma = Scalar( 1 ) / _gradient_normalisation;
-        Kokkos::parallel_for(
+        Kokkos::parallel_reduce(
             "pfsph::PcisphSolver::compute_pressure_acceleration",
             Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
-            KOKKOS_LAMBDA( const int i ) {
+            KOKKOS_LAMBDA( const int i, Scalar& most ) {
                 const vec_type xi = c.x( i );
                 const Scalar rho0 = c.rest_density( c.phase( i ) );
                 const Scalar ti = c.density( i );
@@ -542,6 +592,8 @@ class PcisphSolver
                 // slosh at 0.4 sqrt(g H) instead of settling.)
                 a += sum_b * ( -pi_ * inv_gamma / rho0 );
                 c.a_pressure( i ) = a;
+                const Scalar a2 = squared_norm( a );
+                most = a2 > most ? a2 : most;
                 if ( per_iteration )
                 {
                     vec_type f = c.interaction( i, c.x_pred( i ), c.x_pred );
@@ -549,7 +601,9 @@ class PcisphSolver
                         f = c.filter( i ) * f;
                     c.a_int( i ) = f;
                 }
-            } );
+            },
+            Kokkos::Max<Scalar>( largest ) );
+        return _fluid.count > 0 ? kmath::sqrt( largest ) : Scalar( 0 );
     }
 
     //! Semi-implicit Euler: v += dt a, x += dt v; measures max speed and acceleration.
@@ -587,6 +641,8 @@ class PcisphSolver
                 amax = s_a > amax ? s_a : amax;
             },
             Kokkos::Max<Scalar>( v2 ), Kokkos::Max<Scalar>( a2 ), Kokkos::Sum<int>( bad ) );
+        if ( _fluid.count == 0 ) // a Max reduction over nothing yields the lowest number
+            v2 = a2 = Scalar( 0 );
         _max_speed = kmath::sqrt( v2 );
         _max_acceleration = kmath::sqrt( a2 );
         _state_finite = bad == 0;
@@ -825,6 +881,7 @@ class PcisphSolver
     double _time = 0;
     Scalar _max_speed = 0, _max_acceleration = 0;
     bool _state_finite = true;
+    bool _mixed_densities = false; //!< fluids of different rest density (viscosity weights)
     int _removed_total = 0;
     bool _timing = false;
     StageTimes _times;

@@ -127,6 +127,7 @@ struct StepReport
     int iterations = 0;            //!< PCISPH correction iterations
     double density_error = 0;      //!< mean relative compression after the last iteration
     bool converged = false;        //!< density_error <= tolerance within max_iterations
+    bool displacement_limited = false; //!< the correction stopped at its displacement limit
     int removed = 0;               //!< fluid particles that left the domain this step
     double max_speed = 0;          //!< after the step
     double max_acceleration = 0;   //!< of the step
