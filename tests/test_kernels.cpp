@@ -447,10 +447,11 @@ std::vector<EigenProblem<Dim>> eigen_problems()
 // orthonormal, the eigenvalues are sorted descending and match the known spectrum; every
 // decomposition runs in a Kokkos::parallel_for on the default execution space. Errors are
 // relative to the Frobenius norm of A (exact zero for the zero matrix).
-TYPED_TEST( AlgebraTest, SymmetricEigenInKernels )
+// The kernel lives in a free function: CUDA forbids extended device lambdas inside the
+// (private) TestBody of a GoogleTest test.
+template <int Dim, class Scalar>
+void check_symmetric_eigen_in_kernels()
 {
-    using Scalar = typename TypeParam::scalar_type;
-    constexpr int Dim = TypeParam::dim;
     using mat_type = pfsph::Mat<Dim, Scalar>;
     using exec = Kokkos::DefaultExecutionSpace;
     const auto problems = eigen_problems<Dim>();
@@ -527,6 +528,12 @@ TYPED_TEST( AlgebraTest, SymmetricEigenInKernels )
 
 // Host and kernel give the same result (one source for both), and the asymmetric part of the
 // input is ignored.
+
+TYPED_TEST( AlgebraTest, SymmetricEigenInKernels )
+{
+    check_symmetric_eigen_in_kernels<TypeParam::dim, typename TypeParam::scalar_type>();
+}
+
 TYPED_TEST( AlgebraTest, SymmetricEigenUsesSymmetricPart )
 {
     using Scalar = typename TypeParam::scalar_type;

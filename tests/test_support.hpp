@@ -101,7 +101,7 @@ std::vector<pfsph::Vec<Dim, Scalar>> random_cloud( std::mt19937& rng,
     for ( auto& p : points )
         for ( int d = 0; d < Dim; ++d )
         {
-            std::uniform_real_distribution<double> u( double( lo[d] ), double( hi[d] ) );
+            std::uniform_real_distribution<double> u{ double( lo[d] ), double( hi[d] ) };
             p[d] = Scalar( u( rng ) );
         }
     return points;
