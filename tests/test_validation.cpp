@@ -73,10 +73,12 @@ PcisphConfig<Dim, Scalar> tank_config( double dx, const int cells[Dim] )
     c.spacing = Scalar( dx );
     c.gravity[Dim - 1] = Scalar( -9.81 );
     c.solid_volume = SolidVolume::rest;
+    // The domain spans the walls (three layers): a particle that gets past them has leaked
+    // and is removed.
     for ( int d = 0; d < Dim; ++d )
     {
-        c.domain_lo[d] = Scalar( 0 );
-        c.domain_hi[d] = Scalar( cells[d] * dx );
+        c.domain_lo[d] = Scalar( -3 * dx );
+        c.domain_hi[d] = Scalar( ( cells[d] + ( d < Dim - 1 ? 3 : 0 ) ) * dx );
     }
     return c;
 }
