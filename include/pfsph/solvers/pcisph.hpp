@@ -108,6 +108,12 @@ class PcisphSolver
         table_view fluid_coupling; //!< c_ab rho0_b V0: c_ij m_j of a fluid neighbour
         table_view solid_coupling; //!< c_aw rho0_a: times V_b gives c_ib m_b of a solid one
 
+        //! Total acceleration of fluid particle i in the current iteration.
+        KOKKOS_INLINE_FUNCTION vec_type acceleration( const int i ) const
+        {
+            return a_other( i ) + a_pressure( i ) + a_int( i );
+        }
+
         //! Interaction acceleration of fluid particle i at position xi, neighbours read from
         //! `pos` (x or x_pred): sum_j c_ij m_j f(r) x_ij / r, plus solid neighbours.
         template <class Positions>
@@ -514,7 +520,7 @@ class PcisphSolver
             "pfsph::PcisphSolver::predict",
             Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
             KOKKOS_LAMBDA( const int i ) {
-                const vec_type a = c.a_other( i ) + c.a_pressure( i ) + c.a_int( i );
+                const vec_type a = c.acceleration( i );
                 c.x_pred( i ) = c.x( i ) + ( c.v( i ) + a * dt ) * dt;
             } );
     }
@@ -614,7 +620,7 @@ class PcisphSolver
             "pfsph::PcisphSolver::integrate",
             Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
             KOKKOS_LAMBDA( const int i ) {
-                const vec_type a = c.a_other( i ) + c.a_pressure( i ) + c.a_int( i );
+                const vec_type a = c.acceleration( i );
                 const vec_type v = c.v( i ) + a * dt;
                 c.v( i ) = v;
                 c.x( i ) = c.x( i ) + v * dt;
@@ -633,7 +639,7 @@ class PcisphSolver
             Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
             KOKKOS_LAMBDA( const int i, Scalar& vmax, Scalar& amax, int& nonfinite ) {
                 const Scalar s = squared_norm( c.v( i ) );
-                const vec_type a = c.a_other( i ) + c.a_pressure( i ) + c.a_int( i );
+                const vec_type a = c.acceleration( i );
                 const Scalar s_a = squared_norm( a );
                 if ( !is_finite( s ) || !is_finite( squared_norm( c.x( i ) ) ) )
                     nonfinite += 1;
