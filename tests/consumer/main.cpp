@@ -15,7 +15,8 @@ int main( int argc, char* argv[] )
     config.spacing = 0.01;                 // dx [m]; support radius h = 2 dx
     config.gravity = Vec{ { 0.0, -9.81 } };
     config.viscosity = 1e-5;               // kinematic [m^2/s]
-    config.domain_hi = Vec{ { 0.4, 0.4 } }; // fluid leaving [0, 0.4]^2 is removed
+    config.domain_lo = Vec{ { -0.03, -0.03 } }; // the domain spans the walls: fluid that
+    config.domain_hi = Vec{ { 0.43, 0.4 } };    // leaks through them is removed
     config.solid_volume = pfsph::SolidVolume::rest;
 
     std::vector<Vec> fluid, velocity, wall;
