@@ -386,6 +386,51 @@ inline double surface_tension_for( double c_aa, double rest_density, double dx, 
         .surface_tension( c_aa, rest_density );
 }
 
+// ---- time step -------------------------------------------------------------------------------
+
+//! Lattice sites within distance H of a site (excluding it), spacing dx: N_H of the time step.
+inline int lattice_neighbours( int dim, double H_over_dx )
+{
+    detail::require_dim( dim );
+    detail::require_positive( H_over_dx, "H / dx" );
+    const int reach = static_cast<int>( H_over_dx );
+    int count = 0;
+    const int kz = dim == 3 ? reach : 0;
+    for ( int a = -reach; a <= reach; ++a )
+        for ( int b = -reach; b <= reach; ++b )
+            for ( int e = -kz; e <= kz; ++e )
+            {
+                const double r2 = double( a * a + b * b + e * e );
+                if ( r2 > 0 && r2 < H_over_dx * H_over_dx )
+                    ++count;
+            }
+    return count;
+}
+
+//! Largest time step the pair forces allow: dt <= safety sqrt(dx / (N_H c m)), c the largest
+//! coefficient, m = rho dx^Dim the largest particle mass, N_H the lattice neighbours within
+//! H = k h. Pair forces are stiff springs that balance in the bulk, so the net acceleration
+//! the solver's CFL limit watches stays small while they act; this bound is separate.
+//! Measured (2D drop, cosine, default k, h = 2 dx; docs/PAIRWISE_FORCE.md): safety 0.4
+//! (= 0.15 sqrt(rho dx^3 / sigma)) keeps the spurious velocities below 0.06 sqrt(sigma/(rho R));
+//! 0.8 lets the surface layer slide at ~0.5 sqrt(sigma/(rho R)); 1.8 blows up.
+inline double interaction_time_step( double c_max, double rho_max, double dx, int dim,
+                                     double k = 0.0, double support_factor = 2.0,
+                                     double safety = 0.4 )
+{
+    detail::require_positive( c_max, "the largest coefficient" );
+    detail::require_positive( rho_max, "the rest density" );
+    detail::require_positive( dx, "the particle spacing dx" );
+    detail::require_positive( safety, "safety" );
+    detail::require_dim( dim );
+    const double kk = k > 0.0 ? k : std::pow( 80.0 / 30.0, 1.0 / dim );
+    if ( !( kk > 1.0 ) )
+        detail::calibration_error( "the interaction radius factor k must be > 1" );
+    const int n = lattice_neighbours( dim, kk * support_factor );
+    const double m = rho_max * std::pow( dx, dim );
+    return safety * std::sqrt( dx / ( n * c_max * m ) );
+}
+
 // ---- contact angles (Eqs. 18, 21); lambda cancels ------------------------------------------
 
 //! Fluids and wall of one contact-angle problem: fluid a on wall w, surrounded by fluid b
