@@ -15,6 +15,7 @@
 #include "surface_tension_common.hpp"
 
 #include <map>
+#include <random>
 
 namespace st
 {
@@ -32,6 +33,8 @@ struct LaplaceParameters
     bool once_per_step = false;
     bool filter = false;
     int trace = 0; //!< print a line every `trace` steps (0: none)
+    double jitter = 0; //!< random initial displacement, in dx
+    bool hexagonal = false; //!< 2D: start from a hexagonal disc instead of a square
 };
 
 struct DropRun
@@ -43,6 +46,7 @@ struct DropRun
     double p_mech = 0, p_mech_sd = 0; //!< interior mechanical pressure (SPH pairs + cohesion virial)
     double p_cohesion = 0;        //!< its cohesion (virial) part
     double theta = 1;             //!< interior V0 sum W (compression)
+    double sigma_kb = 0, sigma_kb_sd = 0; //!< Kirkwood-Buff tension, time mean and deviation
     double roughness = 0;         //!< (max - min) / mean of the outer radius over angular sectors
     double principal_ratio = 1;   //!< smallest / largest principal radius
     double max_speed = 0, rms_speed = 0; //!< at the end, m/s
@@ -93,6 +97,34 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     const int counts[3] = { n, n, n };
     const double centre[3] = { 0, 0, 0 };
     auto x = block<Dim, Scalar>( counts, dx, centre );
+    if ( par.jitter > 0 )
+    {
+        std::mt19937 rng( 12345 );
+        std::uniform_real_distribution<double> u( -par.jitter * dx, par.jitter * dx );
+        for ( auto& p : x )
+            for ( int d = 0; d < Dim; ++d )
+                p[d] += Scalar( u( rng ) );
+    }
+    if ( par.hexagonal && Dim == 2 )
+    {
+        // a disc of the same particle count cut from a hexagonal lattice of the same density
+        const double a = dx * std::sqrt( 2.0 / std::sqrt( 3.0 ) );
+        const double rows = a * std::sqrt( 3.0 ) / 2;
+        std::vector<std::pair<double, Vec<Dim, Scalar>>> cand;
+        const int reach = static_cast<int>( 1.3 * R / a ) + 2;
+        for ( int j = -reach; j <= reach; ++j )
+            for ( int i = -reach; i <= reach; ++i )
+            {
+                Vec<Dim, Scalar> p{};
+                p[0] = Scalar( ( i + 0.5 * ( j & 1 ) ) * a );
+                p[1] = Scalar( j * rows );
+                cand.push_back( { double( p[0] * p[0] + p[1] * p[1] ), p } );
+            }
+        std::sort( cand.begin(), cand.end(),
+                   []( const auto& l, const auto& r ) { return l.first < r.first; } );
+        for ( std::size_t k = 0; k < x.size(); ++k )
+            x[k] = cand[k].second;
+    }
     std::vector<Vec<Dim, Scalar>> v( x.size(), Vec<Dim, Scalar>::zero() );
     std::vector<int> ph( x.size(), 0 );
     solver.set_particles( x, v, ph );
@@ -102,7 +134,7 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     const double t_end = par.duration * tc;
     const double t_avg = par.average_from * t_end;
     double sum = 0, sum2 = 0, err = 0, its = 0, msum = 0, msum2 = 0, csum = 0, tsum = 0;
-    double weight = 0;
+    double weight = 0, kbsum = 0, kbsum2 = 0;
     Clock clock;
     long long steps = 0;
     while ( solver.time() < t_end )
@@ -144,6 +176,10 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
             msum2 += w * ( mp[0] + mp[1] ) * ( mp[0] + mp[1] );
             csum += w * mp[1];
             tsum += w * mp[2];
+            const auto S = virial_tensors( solver, s, out.c, par.rho );
+            const double kb = kirkwood_buff_tension( S, s.x, m.centre, R );
+            kbsum += w * kb;
+            kbsum2 += w * kb * kb;
             weight += w;
         }
     }
@@ -160,6 +196,8 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     out.p_mech_sd = std::sqrt( std::max( 0.0, msum2 / wt - out.p_mech * out.p_mech ) );
     out.p_cohesion = csum / wt;
     out.theta = tsum / wt;
+    out.sigma_kb = kbsum / wt;
+    out.sigma_kb_sd = std::sqrt( std::max( 0.0, kbsum2 / wt - out.sigma_kb * out.sigma_kb ) );
     out.roughness = m.sector_mean > 0 ? ( m.sector_max - m.sector_min ) / m.sector_mean : 0;
     out.principal_ratio = m.principal_ratio;
     out.max_speed = m.max_speed;
@@ -207,16 +245,17 @@ LaplaceSummary laplace_study( const std::vector<double>& radii_over_H0, int leve
         // every run at dx0: R/H sets R/dx, which is all that matters (file comment)
         DropRun r = run_laplace_drop<Dim, Scalar, Force, Filter>( r_over_H, par.dx0, par );
         const double pk = par.sigma * ( Dim - 1 ) / r.R; // designed sigma kappa
-        std::printf( "%6.2f %6.1f %6d %6lld %10.4f %10.4f %8.4f %9.4f %7.4f %7.4f %7.4f %7.4f %7.4f "
+        std::printf( "%6.2f %6.1f %6d %6lld %8.4f %8.4f %10.4f %10.4f %8.4f %9.4f %7.4f %7.4f %7.4f %7.4f %7.4f "
                      "%5.1f %7.1f %s\n",
-                     r.r_over_H, r.R / r.dx, r.particles, r.steps, r.p_in / pk, r.p_mech / pk,
+                     r.r_over_H, r.R / r.dx, r.particles, r.steps, r.sigma_kb / par.sigma,
+                     r.sigma_kb_sd / par.sigma, r.p_in / pk, r.p_mech / pk,
                      r.p_mech_sd / pk, r.p_cohesion / pk, r.theta, r.roughness, r.principal_ratio,
                      r.max_speed / r.u_cap, r.rms_speed / r.u_cap, r.iterations, r.wall,
                      r.blown_up ? "BLOWN UP" : "" );
         std::fflush( stdout );
         return cache.emplace( key, r ).first->second;
     };
-    std::printf( "#  R/H   R/dx      N  steps  p_sph/sk  p_mech/sk  sd/sk  p_coh/sk   theta  rough"
+    std::printf( "#  R/H   R/dx      N  steps  s_KB/s   sd/s    p_sph/sk  p_mech/sk  sd/sk  p_coh/sk   theta  rough"
                  "  a_min/a_max  umax/uc urms/uc iters wall[s]\n"
                  "#  (sk = designed sigma kappa; p_sph: mean SPH pressure of r < R/2, p_mech = SPH "
                  "pairs + cohesion virial there; rough = (max-min)/mean outer radius of 48 sectors;"

@@ -433,6 +433,83 @@ std::array<double, 3> mechanical_pressure( const Solver& solver,
     return { pp / count, pc / count, th / count };
 }
 
+//! Per-particle virial tensors S_i = (m / 2) sum_j x_ij (x) a_ij + m v_i (x) v_i (J) of the
+//! SPH pressure pairs and the cohesion pairs (as mechanical_pressure). sum_i S_i is the
+//! integral of the pressure tensor over the drop.
+template <class Solver>
+std::vector<pfsph::Mat<Solver::dim, double>>
+virial_tensors( const Solver& solver, const Snapshot<Solver::dim, typename Solver::scalar_type>& s,
+                double c, double rho )
+{
+    constexpr int Dim = Solver::dim;
+    using Force = typename Solver::force_type;
+    const double h = double( solver.support() ), H = double( solver.interaction_radius() );
+    const double v0 = double( solver.rest_volume() );
+    const double gamma = double( solver.gradient_normalisation() );
+    const double m = rho * v0;
+    const auto w = pfsph::CubicSpline<Dim, double>::with_support( h );
+    const HostGrid<Dim, typename Solver::scalar_type> grid( s.x, std::max( h, H ) );
+    const int n = static_cast<int>( s.x.size() );
+    std::vector<pfsph::Mat<Dim, double>> out( n, pfsph::Mat<Dim, double>::zero() );
+    for ( int i = 0; i < n; ++i )
+    {
+        const double ti = double( s.theta[i] );
+        const double pi_ = double( s.p[i] ) / ( ti * ti );
+        pfsph::Mat<Dim, double> S = pfsph::Mat<Dim, double>::zero();
+        grid.for_neighbours( i, std::max( h, H ), [&]( int j, const pfsph::Vec<Dim, double>& d, double r ) {
+            pfsph::Vec<Dim, double> a = pfsph::Vec<Dim, double>::zero();
+            if ( r < h )
+            {
+                const double tj = double( s.theta[j] );
+                a += w.gradient( d, r ) * ( -v0 / ( gamma * rho ) * ( pi_ + double( s.p[j] ) / ( tj * tj ) ) );
+            }
+            if ( r < H && r > 0 )
+                a += d * ( c * rho * v0 * Force::shape( r, H ) / r );
+            S.add_outer( d, a, 0.5 * m );
+        } );
+        pfsph::Vec<Dim, double> v{};
+        for ( int k = 0; k < Dim; ++k )
+            v[k] = double( s.v[i][k] );
+        S.add_outer( v, v, m );
+        out[i] = S;
+    }
+    return out;
+}
+
+//! Mechanical (Kirkwood-Buff) surface tension of a round drop of radius R centred at `centre`:
+//! sum_i (S_NN - S_TT) / ((Dim - 1)-sphere area), N the radial direction at particle i, S_TT
+//! the mean tangential component. Independent of the bulk pressure, which is isotropic.
+template <int Dim, class Scalar>
+double kirkwood_buff_tension( const std::vector<pfsph::Mat<Dim, double>>& S,
+                              const std::vector<pfsph::Vec<Dim, Scalar>>& x, const double* centre,
+                              double R )
+{
+    double sum = 0;
+    for ( std::size_t i = 0; i < S.size(); ++i )
+    {
+        pfsph::Vec<Dim, double> nrm{};
+        double r2 = 0;
+        for ( int d = 0; d < Dim; ++d )
+        {
+            nrm[d] = double( x[i][d] ) - centre[d];
+            r2 += nrm[d] * nrm[d];
+        }
+        if ( r2 <= 0 )
+            continue;
+        nrm *= 1.0 / std::sqrt( r2 );
+        double snn = 0, tr = 0;
+        for ( int a = 0; a < Dim; ++a )
+        {
+            tr += S[i].a[a][a];
+            for ( int b = 0; b < Dim; ++b )
+                snn += nrm[a] * S[i].a[a][b] * nrm[b];
+        }
+        sum += snn - ( tr - snn ) / ( Dim - 1 );
+    }
+    const double area = Dim == 2 ? 2 * pfsph::pi<double> * R : 4 * pfsph::pi<double> * R * R;
+    return sum / area;
+}
+
 //! Least-squares line y = a + b x; returns {a, b, rms residual}.
 inline std::array<double, 3> fit_line( const std::vector<double>& x, const std::vector<double>& y )
 {

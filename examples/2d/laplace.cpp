@@ -46,6 +46,8 @@ int main( int argc, char** argv )
     par.mean_field = o.has( "--calibrate" );
     par.once_per_step = o.has( "--once" );
     par.trace = static_cast<int>( o.number( "--trace", 0 ) );
+    par.jitter = o.number( "--jitter", 0.0 );
+    par.hexagonal = o.has( "--hexagonal" );
     const int levels = static_cast<int>( o.number( "--levels", 3 ) );
     const std::string force = o.text( "--force", "cosine" );
     st::LaplaceSummary sum;

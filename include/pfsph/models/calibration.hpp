@@ -194,8 +194,8 @@ struct MeasuredLambda
 inline constexpr MeasuredLambda measured_lambda_table[] = {
     { 2, ForceShape::cosine, 1.632993161855452, 2.0, 0.0475678, 1.0, 0.0 },
     { 2, ForceShape::akinci, 1.632993161855452, 2.0, 0.0245536, 1.0, 0.0 },
-    { 3, ForceShape::cosine, 1.386722549424841, 2.0, 0.0423574, 1.0, 0.0 },
-    { 3, ForceShape::akinci, 1.386722549424841, 2.0, 0.0187425, 1.0, 0.0 },
+    { 3, ForceShape::cosine, 1.3867225487012693, 2.0, 0.0423574, 1.0, 0.0 },
+    { 3, ForceShape::akinci, 1.3867225487012693, 2.0, 0.0187425, 1.0, 0.0 },
 };
 
 //! Where a lambda came from.
@@ -232,8 +232,8 @@ inline double measured_ratio( int dim, ForceShape shape )
 class SurfaceTensionModel
 {
   public:
-    //! \param k interaction_radius_factor, > 1 (the solver's requirement); <= 0 selects the
-    //!        default (80/30)^(1/dim)
+    //! \param k interaction_radius_factor, > 1 (the solver's requirement); exactly 0 selects
+    //!        the default (80/30)^(1/dim)
     //! \param source LambdaSource::mean_field forces the uncorrected mean field; otherwise the
     //!        measured table (or its ratio) is used
     SurfaceTensionModel( int dim, ForceShape shape, double spacing, double k = 0.0,
@@ -248,7 +248,7 @@ class SurfaceTensionModel
         detail::require_positive( support_factor, "support_factor (h / dx)" );
         if ( !( support_factor > 1.0 ) )
             detail::calibration_error( "support_factor (h / dx) must be > 1" );
-        _k = k > 0.0 ? k : std::pow( 80.0 / 30.0, 1.0 / dim );
+        _k = k == 0.0 ? std::pow( 80.0 / 30.0, 1.0 / dim ) : k;
         if ( !std::isfinite( _k ) || !( _k > 1.0 ) )
         {
             std::ostringstream s;
@@ -370,7 +370,7 @@ class SurfaceTensionModel
 
 // ---- the two directions as free functions ---------------------------------------------------
 
-//! c_aa for surface tension sigma (fluid of rest density rho against void). k <= 0: default.
+//! c_aa for surface tension sigma (fluid of rest density rho against void). k = 0: default.
 inline double coefficients_for_surface_tension( double sigma, double rest_density, double dx,
                                                 int dim, ForceShape shape, double k = 0.0,
                                                 double support_factor = 2.0 )
@@ -423,8 +423,8 @@ inline double interaction_time_step( double c_max, double rho_max, double dx, in
     detail::require_positive( dx, "the particle spacing dx" );
     detail::require_positive( safety, "safety" );
     detail::require_dim( dim );
-    const double kk = k > 0.0 ? k : std::pow( 80.0 / 30.0, 1.0 / dim );
-    if ( !( kk > 1.0 ) )
+    const double kk = k == 0.0 ? std::pow( 80.0 / 30.0, 1.0 / dim ) : k;
+    if ( !std::isfinite( kk ) || !( kk > 1.0 ) )
         detail::calibration_error( "the interaction radius factor k must be > 1" );
     const int n = lattice_neighbours( dim, kk * support_factor );
     const double m = rho_max * std::pow( dx, dim );
@@ -518,7 +518,8 @@ inline double adhesion_for_contact_angle( double theta_degrees, const ContactAng
     {
         std::ostringstream m;
         m << "contact angle " << theta_degrees
-          << " degrees needs a negative adhesion c_wa (the wall attracts fluid b too strongly)";
+          << " degrees needs a negative adhesion c_wa: with these c_bb, c_ab and c_wb even "
+             "c_wa = 0 gives a smaller angle";
         detail::calibration_error( m.str() );
     }
     return wa / ( t.wall_factor * t.rho_a * t.rho_a );

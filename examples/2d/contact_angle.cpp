@@ -1,0 +1,190 @@
+//! 2D static contact angle (VALIDATION.md item 7): a drop of fluid a in void on a flat wall,
+//! no gravity. The adhesion c_wa comes from pfsph::adhesion_for_contact_angle (Eq. 21 inverse,
+//! c_wa = c_aa (1 + cos theta) / 2); the angle is measured from the cap,
+//! tan(theta / 2) = height / base half-width, averaged over the last third of the run.
+//!
+//! Wall: a half-space of solid particles on the fluid's lattice (top layer dx below the first
+//! fluid layer, wall surface y = 0 midway), 3 layers, SolidVolume::rest (V_b = V0): the wall
+//! calibration.hpp assumes (3 layers reach deeper than H = 3.27 dx below the first fluid layer).
+//! Cosine force, default k, h = 2 dx, double precision, free slip at the wall.
+//!
+//! Usage: contact_angle [--angles 30,60,90,120,150] [--n 20,30] [--tc 12] [--oh 0.1] [--once]
+
+#include "../surface_tension_common.hpp"
+
+#include <Kokkos_Core.hpp>
+
+#include <cstdio>
+#include <string>
+
+namespace
+{
+
+using Solver = pfsph::PcisphSolver<2, double, Kokkos::DefaultExecutionSpace, pfsph::CubicSpline,
+                                   pfsph::CosineForce>;
+using V = pfsph::Vec<2, double>;
+
+struct Result
+{
+    double theta = 0, theta_sd = 0, height = 0, half_width = 0, wall = 0;
+    int particles = 0;
+    long long steps = 0;
+    double max_speed = 0;
+    bool blown_up = false;
+    double lifted = 0; //!< fraction of fluid particles more than H above the drop (detached)
+};
+
+std::vector<double> list( const std::string& s )
+{
+    std::vector<double> out;
+    for ( std::size_t a = 0; a < s.size(); )
+    {
+        const std::size_t b = std::min( s.find( ',', a ), s.size() );
+        out.push_back( std::atof( s.substr( a, b - a ).c_str() ) );
+        a = b + 1;
+    }
+    return out;
+}
+
+//! height and base half-width of the cap (wall surface at y = 0), from the particles.
+void cap( const std::vector<V>& x, double dx, double& height, double& half_width )
+{
+    double top = -1e300, lo = 1e300, hi = -1e300;
+    for ( const V& p : x )
+    {
+        top = std::max( top, p[1] );
+        if ( p[1] < 1.0 * dx ) // the first fluid layer (at 0.5 dx on the lattice)
+        {
+            lo = std::min( lo, p[0] );
+            hi = std::max( hi, p[0] );
+        }
+    }
+    height = top + 0.5 * dx;
+    half_width = hi > lo ? 0.5 * ( hi - lo ) + 0.5 * dx : 0.0;
+}
+
+} // namespace
+
+//! Runs one drop of n x n particles with target angle theta_target.
+Result run( double theta_target, int n, const st::Options& o )
+{
+    Result out;
+    const double rho = 1000, sigma = 0.07;
+    const double dx = 1e-4;
+    const pfsph::SurfaceTensionModel model( 2, pfsph::ForceShape::cosine, dx );
+    const double c_aa = model.cohesion_for( sigma, rho );
+    const double c_wa = pfsph::adhesion_for_contact_angle( theta_target, c_aa );
+    const double R0 = n * dx / std::sqrt( pfsph::pi<double> ); // radius of the free drop
+    const double tc = std::sqrt( rho * R0 * R0 * R0 / sigma );
+
+    pfsph::PcisphConfig<2, double> cfg;
+    cfg.spacing = dx;
+    cfg.viscosity = o.number( "--oh", 0.1 ) * std::sqrt( sigma * R0 / rho );
+    cfg.solid_volume = pfsph::SolidVolume::rest;
+    cfg.dt_max = st::time_step_limit( tc * tc, dx, cfg.viscosity, c_aa, rho, 2 );
+    if ( o.has( "--once" ) )
+        cfg.evaluation = pfsph::InteractionEvaluation::once_per_step;
+    // the widest cap: 30 degrees spreads the area n^2 dx^2 over a half-width of 1.66 n dx
+    const double half = 2.2 * n * dx + 4 * dx;
+    cfg.domain_lo = V{ { -half - 4 * dx, -4 * dx } };
+    cfg.domain_hi = V{ { half + 4 * dx, 3.0 * n * dx } };
+    std::vector<pfsph::Phase> phases{ { "liquid", true, rho }, { "wall", false, rho } };
+    pfsph::CoefficientMatrix c( 2 );
+    c.set( 0, 0, c_aa );
+    c.set( 0, 1, c_wa );
+    Solver solver( cfg, phases, c );
+
+    std::vector<V> x, v, xs;
+    std::vector<int> ph, phs;
+    for ( int j = 0; j < n; ++j )
+        for ( int i = 0; i < n; ++i )
+        {
+            x.push_back( V{ { ( i - 0.5 * ( n - 1 ) ) * dx, ( j + 0.5 ) * dx } } );
+            v.push_back( V::zero() );
+            ph.push_back( 0 );
+        }
+    const int half_cells = static_cast<int>( half / dx );
+    for ( int l = 0; l < 3; ++l )
+        for ( int i = -half_cells; i < half_cells; ++i )
+        {
+            xs.push_back( V{ { ( i + 0.5 ) * dx, -( l + 0.5 ) * dx } } );
+            phs.push_back( 1 );
+        }
+    solver.set_particles( x, v, ph, xs, phs );
+    out.particles = n * n;
+
+    const double t_end = o.number( "--tc", 12.0 ) * tc;
+    double sum = 0, sum2 = 0, weight = 0, hs = 0, ws = 0;
+    st::Clock clock;
+    while ( solver.time() < t_end )
+    {
+        const pfsph::StepReport r = solver.step();
+        ++out.steps;
+        if ( r.status != pfsph::StepReport::Status::ok )
+        {
+            out.blown_up = true;
+            break;
+        }
+        if ( solver.time() > 2.0 / 3.0 * t_end && out.steps % 5 == 0 )
+        {
+            const auto s = st::snapshot( solver );
+            double hgt = 0, hw = 0;
+            cap( s.x, dx, hgt, hw );
+            if ( hw > 0 )
+            {
+                const double th = 2.0 * std::atan( hgt / hw ) * 180.0 / pfsph::pi<double>;
+                sum += r.dt * th;
+                sum2 += r.dt * th * th;
+                hs += r.dt * hgt;
+                ws += r.dt * hw;
+                weight += r.dt;
+            }
+        }
+    }
+    out.wall = clock.seconds();
+    if ( weight > 0 )
+    {
+        out.theta = sum / weight;
+        out.theta_sd = std::sqrt( std::max( 0.0, sum2 / weight - out.theta * out.theta ) );
+        out.height = hs / weight;
+        out.half_width = ws / weight;
+    }
+    const auto s = st::snapshot( solver );
+    out.max_speed = st::measure_drop( s, R0 ).max_speed / std::sqrt( sigma / ( rho * R0 ) );
+    return out;
+}
+
+int main( int argc, char** argv )
+{
+    Kokkos::ScopeGuard guard( argc, argv );
+    const st::Options o{ argc, argv };
+    const auto angles = list( o.text( "--angles", "30,60,90,120,150" ) );
+    const auto sizes = list( o.text( "--n", "20,30" ) );
+    std::printf( "# 2D contact angle, cosine force, default k = %.4f, h = 2 dx, double, %s; wall: "
+                 "3 layers on the fluid lattice, SolidVolume::rest, free slip; no gravity; Oh = %g, "
+                 "%g t_c of the free drop, theta averaged over the last third\n",
+                 pfsph::default_interaction_radius_factor<2>(),
+                 o.has( "--once" ) ? "once_per_step" : "per_iteration", o.number( "--oh", 0.1 ),
+                 o.number( "--tc", 12.0 ) );
+    std::printf( "# target  n(drop n x n)  R0/dx  c_wa/c_aa  theta[deg]  sd[deg]  error[deg]  "
+                 "height/dx  halfwidth/dx  umax/uc  steps  wall[s]\n" );
+    int met = 0, total = 0;
+    double worst = 0;
+    for ( double n : sizes )
+        for ( double th : angles )
+        {
+            const Result r = run( th, static_cast<int>( n ), o );
+            const double err = r.theta - th;
+            std::printf( "%8.1f %14d %6.1f %10.4f %11.2f %8.2f %11.2f %10.2f %13.2f %8.3f %6lld %8.1f %s\n",
+                         th, int( n ), n / std::sqrt( pfsph::pi<double> ),
+                         0.5 * ( 1 + std::cos( th * pfsph::pi<double> / 180 ) ), r.theta, r.theta_sd,
+                         err, r.height / 1e-4, r.half_width / 1e-4, r.max_speed, r.steps, r.wall,
+                         r.blown_up ? "BLOWN UP" : "" );
+            std::fflush( stdout );
+            ++total;
+            met += ( !r.blown_up && std::fabs( err ) < 5.0 ) ? 1 : 0;
+            worst = std::max( worst, std::fabs( err ) );
+        }
+    std::printf( "# goal |error| < 5 deg: met for %d of %d, worst %.2f deg\n", met, total, worst );
+    return 0;
+}
