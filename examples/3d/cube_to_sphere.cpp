@@ -1,0 +1,224 @@
+//! The paper's Fig. 1 (VALIDATION.md item 5): a cube of liquid relaxes to a sphere without
+//! gravity, then falls onto a plane (3 layers of solid particles on the fluid lattice,
+//! SolidVolume::rest, adhesion for 90 degrees). Six variants: the cosine and the Akinci force,
+//! each "original" (k = 1.0001: the solver needs k > 1, so the interaction radius is h plus
+//! 1e-4 h), "refined" (default k = (80/30)^(1/3) = 1.387) and refined with the anisotropic
+//! filter (eta = 0.2, s_min = 0.5 relative to the largest eigenvalue). Every variant gets the
+//! same designed sigma (c from calibration.hpp at its own k).
+//!
+//! Metrics. Relaxed shape: sphericity = smallest / largest principal radius of the position
+//! covariance, and the outer-radius roughness (max - min) / mean over 48 solid-angle sectors.
+//! After impact: the fraction of "filament" particles, those with fewer than N_H / 3
+//! neighbours within H (N_H: neighbours of a lattice site), and the number of connected
+//! components (links shorter than 1.5 dx) with the size of the largest.
+//! float precision, per_iteration evaluation.
+//!
+//! Usage: cube_to_sphere [--n 14] [--relax 4] [--after 1.5] [--variants 0,1,2,3,4,5]
+
+#include "../surface_tension_common.hpp"
+
+#include <Kokkos_Core.hpp>
+
+#include <cstdio>
+#include <numeric>
+#include <string>
+
+namespace
+{
+
+using Scalar = float;
+using V = pfsph::Vec<3, Scalar>;
+
+struct Metrics
+{
+    double sphericity = 0, roughness = 0;
+    double filament = 0; //!< fraction with fewer than N_H / 3 neighbours within H
+    int components = 0, largest = 0;
+    double wall = 0;
+    long long steps = 0;
+    bool blown_up = false;
+    double spread = 0; //!< final horizontal extent / (2 R)
+};
+
+//! fraction with fewer than `few` neighbours within H, connected components at `link`.
+void neighbour_metrics( const std::vector<V>& x, double H, int few, double link, Metrics& m )
+{
+    const st::HostGrid<3, Scalar> grid( x, H );
+    const int n = static_cast<int>( x.size() );
+    int lonely = 0;
+    std::vector<int> parent( n );
+    std::iota( parent.begin(), parent.end(), 0 );
+    auto find = [&]( int a ) {
+        while ( parent[a] != a )
+            a = parent[a] = parent[parent[a]];
+        return a;
+    };
+    for ( int i = 0; i < n; ++i )
+    {
+        int count = 0;
+        grid.for_neighbours( i, H, [&]( int j, const pfsph::Vec<3, double>&, double r ) {
+            ++count;
+            if ( r < link )
+                parent[find( i )] = find( j );
+        } );
+        lonely += count < few ? 1 : 0;
+    }
+    std::vector<int> size( n, 0 );
+    for ( int i = 0; i < n; ++i )
+        size[find( i )] += 1;
+    m.components = 0;
+    m.largest = 0;
+    for ( int i = 0; i < n; ++i )
+        if ( size[i] > 0 )
+        {
+            ++m.components;
+            m.largest = std::max( m.largest, size[i] );
+        }
+    m.filament = n ? double( lonely ) / n : 0;
+}
+
+template <class Force, class Filter>
+Metrics run( double k, int n, const st::Options& o )
+{
+    using Solver = pfsph::PcisphSolver<3, Scalar, Kokkos::DefaultExecutionSpace, pfsph::CubicSpline,
+                                       Force, Filter>;
+    Metrics out;
+    const double rho = 1000, sigma = 0.07, dx = 1e-3;
+    const pfsph::SurfaceTensionModel model( 3, pfsph::force_shape_of<Force>::value, dx, k );
+    const double c_aa = model.cohesion_for( sigma, rho );
+    const double c_wa = pfsph::adhesion_for_contact_angle( 90.0, c_aa );
+    const double R = 0.62035 * n * dx;
+    const double tc = std::sqrt( rho * R * R * R / sigma );
+    const double H = model.interaction_radius();
+    pfsph::PcisphConfig<3, Scalar> cfg;
+    cfg.spacing = Scalar( dx );
+    cfg.interaction_radius_factor = Scalar( model.k() );
+    cfg.viscosity = Scalar( o.number( "--oh", 0.05 ) * std::sqrt( sigma * R / rho ) );
+    cfg.solid_volume = pfsph::SolidVolume::rest;
+    cfg.dt_max = Scalar( std::min( st::time_step_limit( tc * tc, dx, double( cfg.viscosity ), c_aa, rho, 3 ),
+                                   pfsph::interaction_time_step( c_aa, rho, dx, 3, model.k() ) ) );
+    const double floor_y = -2.0 * R; // wall surface, one diameter below the drop centre... ~R gap
+    for ( int d = 0; d < 3; ++d )
+    {
+        cfg.domain_lo[d] = Scalar( -6 * R );
+        cfg.domain_hi[d] = Scalar( 6 * R );
+    }
+    cfg.domain_lo[1] = Scalar( floor_y - 4 * dx );
+    std::vector<pfsph::Phase> phases{ { "liquid", true, rho }, { "plane", false, rho } };
+    pfsph::CoefficientMatrix c( 2 );
+    c.set( 0, 0, c_aa );
+    c.set( 0, 1, c_wa );
+    st::Clock clock;
+
+    // 1. relaxation without gravity (the plane is absent: no solid particles)
+    Solver relax( cfg, phases, c );
+    {
+        const int counts[3] = { n, n, n };
+        const double centre[3] = { 0, 0, 0 };
+        auto x = st::block<3, Scalar>( counts, dx, centre );
+        relax.set_particles( x, std::vector<V>( x.size(), V::zero() ), std::vector<int>( x.size(), 0 ) );
+    }
+    while ( relax.time() < o.number( "--relax", 4.0 ) * tc )
+    {
+        ++out.steps;
+        if ( relax.step().status != pfsph::StepReport::Status::ok )
+        {
+            out.blown_up = true;
+            return out;
+        }
+    }
+    auto s = st::snapshot( relax );
+    const auto m = st::measure_drop( s, R );
+    out.sphericity = m.principal_ratio;
+    out.roughness = m.sector_mean > 0 ? ( m.sector_max - m.sector_min ) / m.sector_mean : 0;
+
+    // 2. fall onto the plane under gravity
+    cfg.gravity = V{ { 0, Scalar( -9.81 ), 0 } };
+    Solver drop( cfg, phases, c );
+    std::vector<V> xs;
+    const int half = static_cast<int>( 5 * R / dx );
+    for ( int l = 0; l < 3; ++l )
+        for ( int i = -half; i < half; ++i )
+            for ( int j = -half; j < half; ++j )
+                xs.push_back( V{ { Scalar( ( i + 0.5 ) * dx ), Scalar( floor_y - ( l + 0.5 ) * dx ),
+                                   Scalar( ( j + 0.5 ) * dx ) } } );
+    for ( auto& p : s.x )
+        for ( int d = 0; d < 3; ++d )
+            p[d] -= Scalar( m.centre[d] );
+    drop.set_particles( s.x, std::vector<V>( s.x.size(), V::zero() ), std::vector<int>( s.x.size(), 0 ),
+                        xs, std::vector<int>( xs.size(), 1 ) );
+    // free fall over R (gap between the sphere and the plane), then `after` t_c on the plane
+    const double fall = std::sqrt( 2.0 * R / 9.81 );
+    while ( drop.time() < fall + o.number( "--after", 1.5 ) * tc )
+    {
+        ++out.steps;
+        if ( drop.step().status != pfsph::StepReport::Status::ok )
+        {
+            out.blown_up = true;
+            return out;
+        }
+    }
+    out.wall = clock.seconds();
+    const auto f = st::snapshot( drop );
+    const int n_h = pfsph::lattice_neighbours( 3, H / dx );
+    neighbour_metrics( f.x, H, n_h / 3, 1.5 * dx, out );
+    double lo = 1e300, hi = -1e300;
+    for ( const auto& p : f.x )
+    {
+        lo = std::min( lo, double( p[0] ) );
+        hi = std::max( hi, double( p[0] ) );
+    }
+    out.spread = ( hi - lo ) / ( 2 * R );
+    return out;
+}
+
+} // namespace
+
+int main( int argc, char** argv )
+{
+    Kokkos::ScopeGuard guard( argc, argv );
+    const st::Options o{ argc, argv };
+    const int n = static_cast<int>( o.number( "--n", 14 ) );
+    const double k_default = pfsph::default_interaction_radius_factor<3>();
+    std::printf( "# 3D cube to sphere, then onto a plane (paper Fig. 1): cube %d^3 = %d particles, "
+                 "dx = 1 mm, sigma = 0.07, rho = 1000, Oh = %g, relax %g t_c without gravity, fall "
+                 "R, then %g t_c on the plane (g = 9.81, adhesion for 90 deg); float, "
+                 "per_iteration\n",
+                 n, n * n * n, o.number( "--oh", 0.05 ), o.number( "--relax", 4.0 ),
+                 o.number( "--after", 1.5 ) );
+    std::printf( "# variant                    force   k       filter  sphericity  roughness  "
+                 "filament_frac  components  largest  spread/2R  steps  wall[s]\n" );
+    const std::string list = o.text( "--variants", "0,1,2,3,4,5" );
+    struct Variant
+    {
+        const char* name;
+        int force; // 0 cosine, 1 akinci
+        bool refined, filter;
+    };
+    const Variant variants[6] = { { "(a) original cosine", 0, false, false },
+                                  { "    refined cosine, no filter", 0, true, false },
+                                  { "(c) refined cosine + filter", 0, true, true },
+                                  { "(d) original Akinci", 1, false, false },
+                                  { "    refined Akinci, no filter", 1, true, false },
+                                  { "(f) refined Akinci + filter", 1, true, true } };
+    for ( int v = 0; v < 6; ++v )
+    {
+        if ( list.find( char( '0' + v ) ) == std::string::npos )
+            continue;
+        const Variant& var = variants[v];
+        const double k = var.refined ? k_default : 1.0001;
+        Metrics m;
+        if ( var.force == 0 )
+            m = var.filter ? run<pfsph::CosineForce, pfsph::AnisotropicFilter>( k, n, o )
+                           : run<pfsph::CosineForce, pfsph::NoFilter>( k, n, o );
+        else
+            m = var.filter ? run<pfsph::AkinciForce, pfsph::AnisotropicFilter>( k, n, o )
+                           : run<pfsph::AkinciForce, pfsph::NoFilter>( k, n, o );
+        std::printf( "%-30s %-7s %6.4f %-7s %10.4f %10.4f %14.4f %11d %8d %10.3f %6lld %8.1f %s\n",
+                     var.name, var.force == 0 ? "cosine" : "akinci", k, var.filter ? "on" : "off",
+                     m.sphericity, m.roughness, m.filament, m.components, m.largest, m.spread,
+                     m.steps, m.wall, m.blown_up ? "BLOWN UP" : "" );
+        std::fflush( stdout );
+    }
+    return 0;
+}
