@@ -1,0 +1,444 @@
+//! \file dam_break.cpp
+//! Dam-break benchmark: time per step, particle-steps/s, neighbour pair visits/s, the
+//! per-stage breakdown, PCISPH iterations and peak memory of a 2D and a 3D dam break at three
+//! resolutions; with --accuracy, the surge front against Martin & Moyce (1952) at T = 1 and 2.
+//!
+//! Scene (a = 0.146 m, gravity along the last axis, walls: 3 layers of particles on the fluid
+//! lattice outside the tank, open top):
+//!   2D: water column a x 2a at the left wall of a tank 4a x 3a.
+//!   3D: water column a x a x 2a (x, y, z) at the left wall of a tank 4a x a x 3a; the column
+//!       spans the tank's depth, so the flow is the 2D one between two free-slip walls.
+//! The fluid count N sets the lattice: a / dx = n with N = 2 n^2 (2D) or 2 n^3 (3D).
+//! See docs/BENCHMARKS.md.
+
+#include "bench_common.hpp"
+
+#include <iostream>
+
+using namespace pfsph_bench;
+
+namespace
+{
+
+const char* usage = R"(usage: dam_break [options]
+  --dim 2|3|2,3          dimensions to run (default 2,3)
+  --scalar float|double  precision (default float)
+  --model base|cosine|full
+                         base: no interaction force; cosine: CosineForce; full: CosineForce +
+                         AnisotropicFilter, per-iteration, min_iterations 3 (default base)
+  --evaluation per_iteration|once_per_step  where the cosine force is evaluated (default
+                         per_iteration; full always uses per_iteration)
+  --min-iterations N     PCISPH minimum iterations (default 2; 3 for full)
+  --max-iterations N     (default 50)
+  --tolerance X          mean density error to stop at (default 0.01)
+  --sizes a,b,c          approximate fluid counts (default 2D 5k,20k,80k; 3D 10k,100k;
+                         1e6 in 3D only on request, e.g. --dim 3 --sizes 1e4,1e5,1e6)
+  --warmup N             untimed steps before measuring (default 20)
+  --steps N              measured steps (default 50)
+  --kernels              a further pass of --steps steps timing every Kokkos kernel (labels
+                         from the Kokkos Tools callbacks; each kernel fenced)
+  --stage-timing inline|separate|off  per-stage timers during the measured steps (inline,
+                         default on host backends), in a second run of --steps steps
+                         (separate, default on CUDA: the timers fence after every stage), or off
+  --accuracy             run each size to T = t sqrt(2 g / a) = --t-end (default 2) and compare
+                         the front with Martin & Moyce (default dims: 2)
+  --t-end T              end of the accuracy run in units of sqrt(a / 2g) (default 2)
+  --coefficient S        cosine-force strength: c_ww = S / (rho0 dx^Dim) (default 1)
+  --wall-ratio R         c_w,wall = R c_ww (default 0.5)
+  --viscosity NU         kinematic viscosity, m^2/s (default 1e-5; walls free-slip)
+  --threads N            host threads (passed to Kokkos)
+  --out FILE             also write the results as JSON (FILE.json) or CSV (other names)
+)";
+
+struct DamOptions
+{
+    std::vector<int> dims;
+    std::string scalar = "float";
+    Model model = Model::base;
+    pfsph::InteractionEvaluation evaluation = pfsph::InteractionEvaluation::per_iteration;
+    int min_iterations = -1;
+    int max_iterations = 50;
+    double tolerance = 0.01;
+    std::vector<long> sizes; //!< empty: per-dimension defaults
+    TimingOptions timing;
+    bool accuracy = false;
+    double t_end = 2.0;
+    double strength = 1.0;
+    double wall_ratio = 0.5;
+    double viscosity = 1e-5;
+    double a = 0.146; //!< column width, m
+    double g = 9.81;
+};
+
+template <int Dim>
+long lattice_n( long fluid_target )
+{
+    const double n = Dim == 2 ? std::sqrt( fluid_target / 2.0 ) : std::cbrt( fluid_target / 2.0 );
+    return std::max( 4L, static_cast<long>( std::lround( n ) ) );
+}
+
+template <int Dim, class Scalar>
+Scene<Dim, Scalar> dam_scene( long fluid_target, double a )
+{
+    const long n = lattice_n<Dim>( fluid_target );
+    Scene<Dim, Scalar> s;
+    s.name = "dam_break";
+    s.dx = a / double( n );
+    if ( Dim == 2 )
+    {
+        s.add_fluid_block( { 0, 0, 0 }, { n, 2 * n, 1 } );
+        s.add_container( { 4 * n, 3 * n, 1 }, 3 );
+        s.domain_hi[0] = Scalar( 4 * a );
+        s.domain_hi[1] = Scalar( 4 * a );
+    }
+    else
+    {
+        s.add_fluid_block( { 0, 0, 0 }, { n, n, 2 * n } );
+        s.add_container( { 4 * n, n, 3 * n }, 3 );
+        s.domain_hi[0] = Scalar( 4 * a );
+        s.domain_hi[1] = Scalar( a );
+        s.domain_hi[Dim - 1] = Scalar( 4 * a );
+    }
+    return s;
+}
+
+template <int Dim, class Scalar>
+pfsph::PcisphConfig<Dim, Scalar> dam_config( const Scene<Dim, Scalar>& s, const DamOptions& o )
+{
+    pfsph::PcisphConfig<Dim, Scalar> c;
+    c.spacing = Scalar( s.dx );
+    c.support_factor = Scalar( 2 );
+    c.gravity = pfsph::Vec<Dim, Scalar>::zero();
+    c.gravity[Dim - 1] = Scalar( -o.g );
+    c.viscosity = Scalar( o.viscosity );
+    c.boundary_viscosity = Scalar( 0 );
+    c.solid_volume = pfsph::SolidVolume::rest;
+    c.density_tolerance = Scalar( o.tolerance );
+    c.min_iterations = o.min_iterations > 0 ? o.min_iterations : ( o.model == Model::full ? 3 : 2 );
+    c.max_iterations = std::max( o.max_iterations, c.min_iterations );
+    c.cfl = Scalar( 0.4 );
+    c.dt_max = Scalar( 0.07 * s.dx ); // seconds, dx in metres
+    c.dt_min = Scalar( 1e-7 );
+    c.evaluation =
+        o.model == Model::full ? pfsph::InteractionEvaluation::per_iteration : o.evaluation;
+    c.domain_lo = s.domain_lo;
+    c.domain_hi = s.domain_hi;
+    return c;
+}
+
+//! x_front: the largest x of a fluid particle plus half a spacing (a particle's extent), so
+//! the initial column gives Z = 1.
+template <class Solver>
+double front( const Solver& s, double dx )
+{
+    auto x = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.fluid().x );
+    double m = 0;
+    for ( int i = 0; i < s.fluid().count; ++i )
+        m = std::max( m, double( x( i )[0] ) );
+    return m + 0.5 * dx;
+}
+
+template <class Solver>
+void accuracy_run( Solver& s, const DamOptions& o, CaseResult& r )
+{
+    using clock = std::chrono::steady_clock;
+    const double tscale = std::sqrt( 2 * o.g / o.a ); // T = t * tscale
+    const std::vector<double> marks = { 0.5, 1.0, 1.5, 2.0, 2.5, 3.0 };
+    std::vector<double> z_at( marks.size(), std::nan( "" ) );
+    double T_prev = 0, Z_prev = 1;
+    std::vector<std::pair<double, double>> series; // (T, Z) each step
+    series.emplace_back( 0.0, 1.0 );
+    r.load_begin = load_average();
+    r.fluid = s.fluid().count;
+    r.solid = s.solid().count;
+    long steps = 0;
+    double iters = 0, err = 0, sim_wall = 0;
+    const auto t0 = clock::now();
+    while ( s.time() * tscale < o.t_end && !r.blown_up )
+    {
+        const auto a0 = clock::now();
+        const pfsph::StepReport rep = s.step();
+        Kokkos::fence();
+        sim_wall += std::chrono::duration<double>( clock::now() - a0 ).count();
+        r.blown_up = rep.status != pfsph::StepReport::Status::ok;
+        ++steps;
+        iters += rep.iterations;
+        err += rep.density_error;
+        const double T = s.time() * tscale;
+        const double Z = front( s, r.dx ) / o.a;
+        for ( std::size_t k = 0; k < marks.size(); ++k )
+            if ( T_prev < marks[k] && T >= marks[k] )
+                z_at[k] = Z_prev + ( Z - Z_prev ) * ( marks[k] - T_prev ) / ( T - T_prev );
+        series.emplace_back( T, Z );
+        T_prev = T;
+        Z_prev = Z;
+    }
+    const double total = std::chrono::duration<double>( clock::now() - t0 ).count();
+    r.steps = static_cast<int>( steps );
+    r.step_ms = Stats{ 1e3 * sim_wall / double( std::max( 1L, steps ) ),
+                       1e3 * sim_wall / double( std::max( 1L, steps ) ), 0, 0 };
+    r.iterations = iters / double( std::max( 1L, steps ) );
+    r.density_error = err / double( std::max( 1L, steps ) );
+    r.particle_steps_per_s = double( r.fluid ) * double( steps ) / sim_wall;
+    r.load_end = load_average();
+    r.kokkos_peak_mb = MemoryTracker::peak_mb_total();
+    r.kokkos_peak = MemoryTracker::summary();
+    r.rss_peak_mb = peak_rss_mb();
+    r.device_used_mb = device_used_mb();
+    for ( std::size_t k = 0; k < marks.size(); ++k )
+        if ( marks[k] <= o.t_end + 1e-12 )
+        {
+            r.extra_names.push_back( "Z_T" + fixed( marks[k], 1 ) );
+            r.extra.emplace_back( z_at[k], martin_moyce_front( marks[k] ) );
+        }
+    // RMS relative deviation at the table's points up to t_end (Z interpolated in the run).
+    double sq = 0;
+    int count = 0;
+    for ( const auto& p : martin_moyce() )
+    {
+        if ( p.first > T_prev )
+            break;
+        std::size_t k = 1;
+        while ( k + 1 < series.size() && series[k].first < p.first )
+            ++k;
+        const auto& A = series[k - 1];
+        const auto& B = series[k];
+        const double z = A.second + ( B.second - A.second ) * ( p.first - A.first ) /
+                                        std::max( 1e-300, B.first - A.first );
+        sq += ( z / p.second - 1 ) * ( z / p.second - 1 );
+        ++count;
+    }
+    r.extra_names.push_back( "rms_rel_error_vs_martin_moyce" );
+    r.extra.emplace_back( count ? std::sqrt( sq / count ) : std::nan( "" ), std::nan( "" ) );
+    r.extra_names.push_back( "run_wall_s" );
+    r.extra.emplace_back( total, std::nan( "" ) );
+    r.extra_names.push_back( "T_end" );
+    r.extra.emplace_back( T_prev, std::nan( "" ) );
+}
+
+template <class Solver>
+CaseResult run_case( const Scene<Solver::dim, typename Solver::scalar_type>& scene,
+                     const DamOptions& o )
+{
+    using Scalar = typename Solver::scalar_type;
+    constexpr int Dim = Solver::dim;
+    CaseResult r;
+    r.label = scene.name;
+    r.model = model_name( o.model );
+    MemoryTracker::reset_peaks();
+    const auto config = dam_config<Dim, Scalar>( scene, o );
+    Solver s( config, water_and_wall(),
+              water_wall_coefficients<Dim>( scene.dx, o.strength, o.wall_ratio ) );
+    s.set_particles( scene.fluid_x, scene.fluid_v, scene.fluid_phase, scene.solid_x,
+                     scene.solid_phase );
+    describe_solver( s, r );
+    if ( o.accuracy )
+        accuracy_run( s, o, r );
+    else
+        time_steps( s, o.timing, r );
+    return r;
+}
+
+template <int Dim, class Scalar, class Force, class Filter>
+using SolverOf = pfsph::PcisphSolver<Dim, Scalar, Kokkos::DefaultExecutionSpace, pfsph::CubicSpline,
+                                     Force, Filter>;
+
+void print_timing( const std::vector<CaseResult>& results, std::ostream& os )
+{
+    Table t( { "dim", "model", "scalar", "fluid", "solid", "steps", "median ms", "mean ms",
+               "CPU ms", "M fluid-steps/s", "visits/particle-step", "G pair visits/s", "iters",
+               "density err", "Kokkos MB", "RSS MB", "load 1m" } );
+    for ( const auto& r : results )
+        t.add( { std::to_string( r.dim ) + "D",
+                 r.model + ( r.evaluation == "once_per_step" ? " (once)" : "" ), r.scalar,
+                 std::to_string( r.fluid ), std::to_string( r.solid ), std::to_string( r.steps ),
+                 fixed( r.step_ms.median, 2 ), fixed( r.step_ms.mean, 2 ),
+                 fixed( r.cpu_ms.median, 2 ), fixed( 1e-6 * r.particle_steps_per_s, 3 ),
+                 fixed( r.pair_visits_per_step / double( std::max( 1L, r.fluid ) ), 0 ),
+                 fixed( 1e-9 * r.pair_visits_per_s, 3 ), fixed( r.iterations, 2 ),
+                 fmt( r.density_error, 3 ) + ( r.blown_up ? " BLOWN UP" : "" ),
+                 fixed( r.kokkos_peak_mb, 1 ), fixed( r.rss_peak_mb, 0 ),
+                 fixed( r.load_begin[0], 2 ) + "-" + fixed( r.load_end[0], 2 ) } );
+    t.print( os );
+    os << "\nPer-stage time, ms/step (share of the timed steps' wall time):\n";
+    std::vector<std::string> h = { "dim", "model", "fluid", "timers" };
+    for ( const auto& s : stage_header() )
+        h.push_back( s );
+    Table st( h );
+    for ( const auto& r : results )
+    {
+        std::vector<std::string> row = { std::to_string( r.dim ) + "D", r.model,
+                                         std::to_string( r.fluid ), r.stage_timing };
+        add_stage_columns( r, row );
+        st.add( row );
+    }
+    st.print( os );
+}
+
+void print_accuracy( const std::vector<CaseResult>& results, std::ostream& os )
+{
+    Table t( { "dim", "model", "scalar", "fluid", "a/dx", "steps", "ms/step", "iters",
+               "density err", "Z(T=1)", "MM", "err", "Z(T=2)", "MM", "err", "rms rel err", "wall s",
+               "load 1m" } );
+    for ( const auto& r : results )
+    {
+        auto get = [&]( const std::string& name ) {
+            for ( std::size_t k = 0; k < r.extra.size(); ++k )
+                if ( r.extra_names[k] == name )
+                    return r.extra[k];
+            return std::pair<double, double>( std::nan( "" ), std::nan( "" ) );
+        };
+        const auto z1 = get( "Z_T1.0" ), z2 = get( "Z_T2.0" );
+        auto rel = []( const std::pair<double, double>& z ) {
+            return std::isnan( z.first ) ? std::string( "-" )
+                                         : fixed( 100 * ( z.first / z.second - 1 ), 1 ) + "%";
+        };
+        t.add( { std::to_string( r.dim ) + "D", r.model, r.scalar, std::to_string( r.fluid ),
+                 fixed( 0.146 / r.dx, 0 ), std::to_string( r.steps ), fixed( r.step_ms.mean, 2 ),
+                 fixed( r.iterations, 2 ),
+                 fmt( r.density_error, 3 ) + ( r.blown_up ? " BLOWN UP" : "" ),
+                 fixed( z1.first, 3 ), fixed( z1.second, 3 ), rel( z1 ), fixed( z2.first, 3 ),
+                 fixed( z2.second, 3 ), rel( z2 ),
+                 fixed( 100 * get( "rms_rel_error_vs_martin_moyce" ).first, 1 ) + "%",
+                 fixed( get( "run_wall_s" ).first, 1 ),
+                 fixed( r.load_begin[0], 2 ) + "-" + fixed( r.load_end[0], 2 ) } );
+    }
+    t.print( os );
+}
+
+template <int Dim, class Scalar>
+void run_dimension( const DamOptions& o, std::vector<CaseResult>& results )
+{
+    std::vector<long> sizes = o.sizes;
+    if ( sizes.empty() )
+        sizes =
+            Dim == 2 ? std::vector<long>{ 5000, 20000, 80000 } : std::vector<long>{ 10000, 100000 };
+    for ( const long n : sizes )
+    {
+        const auto scene = dam_scene<Dim, Scalar>( n, o.a );
+        std::cerr << "[dam_break] " << Dim << "D " << model_name( o.model ) << " fluid "
+                  << scene.fluid_x.size() << " solid " << scene.solid_x.size() << " ..."
+                  << std::flush;
+        CaseResult r;
+        switch ( o.model )
+        {
+            case Model::base:
+                r = run_case<SolverOf<Dim, Scalar, pfsph::NoForce, pfsph::NoFilter>>( scene, o );
+                break;
+            case Model::cosine:
+                r = run_case<SolverOf<Dim, Scalar, pfsph::CosineForce, pfsph::NoFilter>>( scene,
+                                                                                          o );
+                break;
+            case Model::full:
+                r = run_case<SolverOf<Dim, Scalar, pfsph::CosineForce, pfsph::AnisotropicFilter>>(
+                    scene, o );
+                break;
+        }
+        std::cerr << " " << fixed( r.step_ms.median, 2 ) << " ms/step\n";
+        results.push_back( r );
+    }
+}
+
+template <class Scalar>
+void run_scalar( const DamOptions& o, std::vector<CaseResult>& results )
+{
+    for ( const int d : o.dims )
+    {
+        if ( d == 2 )
+            run_dimension<2, Scalar>( o, results );
+        else
+            run_dimension<3, Scalar>( o, results );
+    }
+}
+
+} // namespace
+
+int main( int argc, char* argv[] )
+{
+    KokkosArguments kargs( argc, argv );
+    Kokkos::ScopeGuard guard( kargs.argc_, kargs.argv() );
+    MemoryTracker::install();
+    try
+    {
+        const Options opt( argc, argv, { "accuracy", "help", "kernels" } );
+        if ( opt.has( "help" ) )
+        {
+            std::cout << usage;
+            return 0;
+        }
+        DamOptions o;
+        o.accuracy = opt.has( "accuracy" );
+        const std::string dims = opt.get( "dim", o.accuracy ? "2" : "2,3" );
+        for ( char ch : dims )
+            if ( ch == '2' || ch == '3' )
+                o.dims.push_back( ch - '0' );
+            else if ( ch != ',' )
+                throw std::invalid_argument( "--dim must be 2, 3 or 2,3" );
+        o.scalar = opt.get( "scalar", o.scalar );
+        if ( o.scalar != "float" && o.scalar != "double" )
+            throw std::invalid_argument( "--scalar must be float or double" );
+        o.model = parse_model( opt.get( "model", "base" ) );
+        o.evaluation = parse_evaluation( opt.get( "evaluation", "per_iteration" ) );
+        o.min_iterations = static_cast<int>( opt.get_int( "min-iterations", -1 ) );
+        o.max_iterations = static_cast<int>( opt.get_int( "max-iterations", 50 ) );
+        o.tolerance = opt.get_double( "tolerance", o.tolerance );
+        o.sizes = opt.get_counts( "sizes", {} );
+        o.timing.warmup = static_cast<int>( opt.get_int( "warmup", 20 ) );
+        o.timing.steps = static_cast<int>( opt.get_int( "steps", 50 ) );
+        o.timing.stage_timing = opt.get( "stage-timing", default_stage_timing() );
+        o.timing.kernels = opt.has( "kernels" );
+        if ( o.timing.stage_timing != "inline" && o.timing.stage_timing != "separate" &&
+             o.timing.stage_timing != "off" )
+            throw std::invalid_argument( "--stage-timing must be inline, separate or off" );
+        if ( o.timing.steps < 1 || o.timing.warmup < 0 )
+            throw std::invalid_argument( "need --steps >= 1 and --warmup >= 0" );
+        o.t_end = opt.get_double( "t-end", o.t_end );
+        o.strength = opt.get_double( "coefficient", o.strength );
+        o.wall_ratio = opt.get_double( "wall-ratio", o.wall_ratio );
+        o.viscosity = opt.get_double( "viscosity", o.viscosity );
+        const std::string out = opt.get( "out", "" );
+        opt.get( "threads", "" );
+        opt.check_all_used();
+
+        const Machine m = Machine::describe();
+        m.print( std::cout );
+        std::cout << "# dam break: a = " << o.a << " m, column a x 2a (2D) / a x a x 2a (3D), "
+                  << "tank 4a x 3a / 4a x a x 3a, 3 wall layers, dt_max = 0.07 dx, cubic spline "
+                  << "h = 2 dx, tolerance " << o.tolerance << ", viscosity " << o.viscosity
+                  << ( o.model != Model::base ? ", cosine strength " + fmt( o.strength ) +
+                                                    " (wall x" + fmt( o.wall_ratio ) + ")"
+                                              : "" )
+                  << "\n";
+        std::vector<CaseResult> results;
+        if ( o.scalar == "float" )
+            run_scalar<float>( o, results );
+        else
+            run_scalar<double>( o, results );
+        std::cout << "\n";
+        if ( o.accuracy )
+        {
+            std::cout << "Accuracy: front Z = x_front/a at T = t sqrt(2g/a) against Martin & "
+                         "Moyce (1952), interpolated (MM); err = Z/MM - 1\n";
+            print_accuracy( results, std::cout );
+        }
+        else
+        {
+            std::cout << "Timing: " << o.timing.warmup << " warm-up + " << o.timing.steps
+                      << " measured steps from the release of the column; M fluid-steps/s and "
+                         "G pair visits/s from the median step\n";
+            print_timing( results, std::cout );
+            print_kernels( results, std::cout );
+        }
+        if ( !out.empty() )
+        {
+            write_results( out, "dam_break", m, command_line( argc, argv ), results );
+            std::cout << "\nwrote " << out << "\n";
+        }
+    }
+    catch ( const std::exception& e )
+    {
+        std::cerr << "dam_break: " << e.what() << "\n";
+        return 2;
+    }
+    return 0;
+}
