@@ -227,13 +227,15 @@ TYPED_TEST( HydrostaticTank, PressureProfileAndDensity )
                  Dim, steps, unconverged, l2, worst, slope_error, particle_l2, mean_error,
                  max_compression );
 
-    // Gates at the measured accuracy plus margin (2D: L2 0.020, max 0.068, gradient +0.032;
-    // 3D: 0.055, 0.108, +0.052 on 2026-12-14). The goal is 2% everywhere; not met yet: the
-    // gradient comes out high, which points at the single-term Akinci wall pressure
-    // (near-wall particles carry about twice the hydrostatic pressure).
-    const double gate_l2 = Dim == 2 ? 0.03 : 0.07;
-    const double gate_max = Dim == 2 ? 0.10 : 0.15;
-    const double gate_gradient = Dim == 2 ? 0.05 : 0.07;
+    // Gates at the measured accuracy plus margin. The cell sort orders particles within a
+    // cell by atomics, so OpenMP runs differ in round-off and the settled state varies; over
+    // five runs on 2026-12-14: 2D L2 0.020-0.030, max 0.068-0.084, gradient +0.032..+0.051;
+    // 3D L2 0.044-0.063, max 0.087-0.119, gradient +0.040..+0.078. The goal is 2% everywhere;
+    // not met yet: the gradient comes out high, which points at the single-term Akinci wall
+    // pressure (near-wall particles carry about twice the hydrostatic pressure).
+    const double gate_l2 = Dim == 2 ? 0.04 : 0.09;
+    const double gate_max = Dim == 2 ? 0.12 : 0.18;
+    const double gate_gradient = Dim == 2 ? 0.07 : 0.11;
     EXPECT_GT( layers, depth / 2 );
     EXPECT_LT( l2, gate_l2 );
     EXPECT_LT( worst, gate_max );

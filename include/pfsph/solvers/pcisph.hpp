@@ -452,49 +452,41 @@ class PcisphSolver
                 const vec_type xi = c.x( i );
                 const vec_type vi = c.v( i );
                 vec_type a = c.gravity;
-                if ( visc > Scalar( 0 ) )
-                {
-                    // Between phases of different rest density the pair term is weighted by
-                    // 2 m_j / (m_i + m_j), so that m_i a_ij = -m_j a_ji (momentum conserved).
-                    const Scalar rho_i = c.rest_density( c.phase( i ) );
-                    c.fluid_rows.for_near( i, [&]( const int j ) {
-                        const vec_type d = xi - c.x( j );
-                        const Scalar r = norm( d );
+                // One pass over the neighbours within h: viscosity and the diagonal of the
+                // pressure correction (units 1/Pa per dt^2: how much theta_i drops per unit of
+                // p_i, from i's own displacement (gf . gf, gf = grad theta_i) and from its
+                // fluid neighbours' (kk)).
+                vec_type gf = vec_type::zero();
+                Scalar kk = Scalar( 0 );
+                // Between phases of different rest density the viscous pair term is weighted
+                // by 2 m_j / (m_i + m_j), so that m_i a_ij = -m_j a_ji (momentum conserved).
+                const Scalar rho_i = c.rest_density( c.phase( i ) );
+                c.fluid_rows.for_near( i, [&]( const int j ) {
+                    const vec_type d = xi - c.x( j );
+                    const Scalar r = norm( d );
+                    const vec_type g = c.w.gradient( d, r );
+                    gf += g * c.v0;
+                    kk += squared_norm( g ) * ( c.v0 * c.v0 );
+                    if ( visc > Scalar( 0 ) )
+                    {
                         Scalar proj = dot( vi - c.v( j ), d ) / ( r * r + eps );
                         if ( multiphase )
                         {
                             const Scalar rho_j = c.rest_density( c.phase( j ) );
                             proj *= Scalar( 2 ) * rho_j / ( rho_i + rho_j );
                         }
-                        a += c.w.gradient( d, r ) * ( visc * proj );
-                    } );
-                }
-                if ( visc_b > Scalar( 0 ) )
-                    c.solid_rows.for_near( i, [&]( const int b ) {
-                        const vec_type d = xi - c.xb( b );
-                        const Scalar r = norm( d );
-                        const Scalar proj = dot( vi, d ) / ( r * r + eps );
-                        a += c.w.gradient( d, r ) * ( visc_b * c.vb( b ) * proj );
-                    } );
-                c.a_other( i ) = a;
-
-                // Diagonal of the correction operator (units 1/Pa per dt^2): how much theta_i
-                // drops per unit of p_i, from i's own displacement (gf . gm) and from its
-                // fluid neighbours' (kk). gf = grad theta_i, gm = the pressure-force weights
-                // of p_i.
-                vec_type gf = vec_type::zero();
-                Scalar kk = Scalar( 0 );
-                c.fluid_rows.for_near( i, [&]( const int j ) {
-                    const vec_type d = xi - c.x( j );
-                    const vec_type g = c.w.gradient( d, norm( d ) ) * c.v0;
-                    gf += g;
-                    kk += squared_norm( g );
+                        a += g * ( visc * proj );
+                    }
                 } );
                 c.solid_rows.for_near( i, [&]( const int b ) {
                     const vec_type d = xi - c.xb( b );
-                    const vec_type g = c.w.gradient( d, norm( d ) ) * c.vb( b );
-                    gf += g;
+                    const Scalar r = norm( d );
+                    const vec_type g = c.w.gradient( d, r );
+                    gf += g * c.vb( b );
+                    if ( visc_b > Scalar( 0 ) )
+                        a += g * ( visc_b * c.vb( b ) * dot( vi, d ) / ( r * r + eps ) );
                 } );
+                c.a_other( i ) = a;
                 c.diagonal( i ) = ( dot( gf, gf ) + kk ) * inv_gamma / c.rest_density( c.phase( i ) );
                 if ( Force::enabled )
                 {
