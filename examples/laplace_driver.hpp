@@ -47,6 +47,8 @@ struct DropRun
     double p_cohesion = 0;        //!< its cohesion (virial) part
     double theta = 1;             //!< interior V0 sum W (compression)
     double sigma_kb = 0, sigma_kb_sd = 0; //!< Kirkwood-Buff tension, time mean and deviation
+    double min_distance = 0;      //!< closest pair at the end, m
+    double close_fraction = 0;    //!< particles whose nearest neighbour is closer than 0.8 dx
     double roughness = 0;         //!< (max - min) / mean of the outer radius over angular sectors
     double principal_ratio = 1;   //!< smallest / largest principal radius
     double max_speed = 0, rms_speed = 0; //!< at the end, m/s
@@ -198,6 +200,18 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     out.theta = tsum / wt;
     out.sigma_kb = kbsum / wt;
     out.sigma_kb_sd = std::sqrt( std::max( 0.0, kbsum2 / wt - out.sigma_kb * out.sigma_kb ) );
+    out.min_distance = min_pair_distance( s.x, dx );
+    {
+        const HostGrid<Dim, Scalar> grid( s.x, dx );
+        int close = 0;
+        for ( int i = 0; i < static_cast<int>( s.x.size() ); ++i )
+        {
+            bool near = false;
+            grid.for_neighbours( i, 0.8 * dx, [&]( int, const pfsph::Vec<Dim, double>&, double ) { near = true; } );
+            close += near ? 1 : 0;
+        }
+        out.close_fraction = double( close ) / double( s.x.size() );
+    }
     out.roughness = m.sector_mean > 0 ? ( m.sector_max - m.sector_min ) / m.sector_mean : 0;
     out.principal_ratio = m.principal_ratio;
     out.max_speed = m.max_speed;

@@ -150,7 +150,7 @@ struct DropMeasures
 
 //! `radius` (nominal drop radius) sets the interior (r < 0.5 radius) for the mean pressure.
 template <int Dim, class Scalar>
-DropMeasures measure_drop( const Snapshot<Dim, Scalar>& s, double radius, int sectors = 48 )
+DropMeasures measure_drop( const Snapshot<Dim, Scalar>& s, double radius, int sectors = Dim == 2 ? 48 : 16 )
 {
     DropMeasures m;
     const int n = static_cast<int>( s.x.size() );
@@ -162,7 +162,7 @@ DropMeasures measure_drop( const Snapshot<Dim, Scalar>& s, double radius, int se
     pfsph::Mat<Dim, double> cov = pfsph::Mat<Dim, double>::zero();
     double r2sum = 0, v2sum = 0;
     double p_sum = 0;
-    // sectors: 2D angle bins; 3D (theta, phi) bins of equal solid angle
+    // sectors: 2D angle bins; 3D sectors x sectors/4 bins of equal solid angle
     const int rows = Dim == 2 ? 1 : sectors / 4;
     std::vector<double> outer( static_cast<std::size_t>( sectors ) * rows, 0.0 );
     for ( int i = 0; i < n; ++i )

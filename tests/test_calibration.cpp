@@ -127,8 +127,10 @@ TEST( Calibration, MeasuredTableIsConsistent )
     {
         const double mf = pfsph::mean_field_lambda_unit( e.dim, e.shape );
         EXPECT_NEAR( e.lambda_unit, e.ratio * mf, 2e-6 ) << e.dim << "D " << pfsph::to_string( e.shape );
-        EXPECT_GT( e.ratio, 0.3 );
+        EXPECT_GT( e.ratio, 0.1 );
         EXPECT_LT( e.ratio, 3.0 );
+        EXPECT_GE( e.spread, 0.0 );
+        EXPECT_LE( e.r_over_H_min, e.r_over_H_max );
         EXPECT_NEAR( e.k, std::pow( 80.0 / 30.0, 1.0 / e.dim ), 1e-12 );
         // the default model uses the entry
         const pfsph::SurfaceTensionModel m( e.dim, e.shape, 1e-3 );

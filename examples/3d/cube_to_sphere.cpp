@@ -1,6 +1,7 @@
 //! The paper's Fig. 1 (VALIDATION.md item 5): a cube of liquid relaxes to a sphere without
 //! gravity, then falls onto a plane (3 layers of solid particles on the fluid lattice,
-//! SolidVolume::rest, adhesion for 90 degrees). Six variants: the cosine and the Akinci force,
+//! SolidVolume::rest, adhesion for 90 degrees). The drop radius is the capillary length
+//! (Bond number 1 on the plane); it falls 4 R (Weber number about 8 at impact). Six variants: the cosine and the Akinci force,
 //! each "original" (k = 1.0001: the solver needs k > 1, so the interaction radius is h plus
 //! 1e-4 h), "refined" (default k = (80/30)^(1/3) = 1.387) and refined with the anisotropic
 //! filter (eta = 0.2, s_min = 0.5 relative to the largest eigenvalue). Every variant gets the
@@ -13,7 +14,8 @@
 //! components (links shorter than 1.5 dx) with the size of the largest.
 //! float precision, per_iteration evaluation.
 //!
-//! Usage: cube_to_sphere [--n 14] [--relax 4] [--after 1.5] [--variants 0,1,2,3,4,5]
+//! Usage: cube_to_sphere [--n 14] [--relax 4] [--fall 4] [--after 1.5] [--oh 0.05]
+//!                       [--variants 0,1,2,3,4,5]
 
 #include "../surface_tension_common.hpp"
 
@@ -83,7 +85,9 @@ Metrics run( double k, int n, const st::Options& o )
     using Solver = pfsph::PcisphSolver<3, Scalar, Kokkos::DefaultExecutionSpace, pfsph::CubicSpline,
                                        Force, Filter>;
     Metrics out;
-    const double rho = 1000, sigma = 0.07, dx = 1e-3;
+    // R = capillary length sqrt(sigma / (rho g)) = 2.67 mm: Bond number 1 on the plane
+    const double rho = 1000, sigma = 0.07, g = 9.81;
+    const double dx = std::sqrt( sigma / ( rho * g ) ) / ( 0.62035 * n );
     const pfsph::SurfaceTensionModel model( 3, pfsph::force_shape_of<Force>::value, dx, k );
     const double c_aa = model.cohesion_for( sigma, rho );
     const double c_wa = pfsph::adhesion_for_contact_angle( 90.0, c_aa );
@@ -97,11 +101,12 @@ Metrics run( double k, int n, const st::Options& o )
     cfg.solid_volume = pfsph::SolidVolume::rest;
     cfg.dt_max = Scalar( std::min( st::time_step_limit( tc * tc, dx, double( cfg.viscosity ), c_aa, rho, 3 ),
                                    pfsph::interaction_time_step( c_aa, rho, dx, 3, model.k() ) ) );
-    const double floor_y = -2.0 * R; // wall surface, one diameter below the drop centre... ~R gap
+    const double gap = o.number( "--fall", 4.0 ) * R; // between the sphere's bottom and the plane
+    const double floor_y = -R - gap;                   // wall surface
     for ( int d = 0; d < 3; ++d )
     {
-        cfg.domain_lo[d] = Scalar( -6 * R );
-        cfg.domain_hi[d] = Scalar( 6 * R );
+        cfg.domain_lo[d] = Scalar( -8 * R );
+        cfg.domain_hi[d] = Scalar( 8 * R );
     }
     cfg.domain_lo[1] = Scalar( floor_y - 4 * dx );
     std::vector<pfsph::Phase> phases{ { "liquid", true, rho }, { "plane", false, rho } };
@@ -128,15 +133,15 @@ Metrics run( double k, int n, const st::Options& o )
         }
     }
     auto s = st::snapshot( relax );
-    const auto m = st::measure_drop( s, R );
+    const auto m = st::measure_drop( s, R, 16 ); // 16 x 4 solid-angle sectors
     out.sphericity = m.principal_ratio;
     out.roughness = m.sector_mean > 0 ? ( m.sector_max - m.sector_min ) / m.sector_mean : 0;
 
     // 2. fall onto the plane under gravity
-    cfg.gravity = V{ { 0, Scalar( -9.81 ), 0 } };
+    cfg.gravity = V{ { 0, Scalar( -g ), 0 } };
     Solver drop( cfg, phases, c );
     std::vector<V> xs;
-    const int half = static_cast<int>( 5 * R / dx );
+    const int half = static_cast<int>( 4 * R / dx );
     for ( int l = 0; l < 3; ++l )
         for ( int i = -half; i < half; ++i )
             for ( int j = -half; j < half; ++j )
@@ -147,8 +152,8 @@ Metrics run( double k, int n, const st::Options& o )
             p[d] -= Scalar( m.centre[d] );
     drop.set_particles( s.x, std::vector<V>( s.x.size(), V::zero() ), std::vector<int>( s.x.size(), 0 ),
                         xs, std::vector<int>( xs.size(), 1 ) );
-    // free fall over R (gap between the sphere and the plane), then `after` t_c on the plane
-    const double fall = std::sqrt( 2.0 * R / 9.81 );
+    // free fall over the gap, then `after` t_c on the plane
+    const double fall = std::sqrt( 2.0 * gap / g );
     while ( drop.time() < fall + o.number( "--after", 1.5 ) * tc )
     {
         ++out.steps;
@@ -181,11 +186,11 @@ int main( int argc, char** argv )
     const int n = static_cast<int>( o.number( "--n", 14 ) );
     const double k_default = pfsph::default_interaction_radius_factor<3>();
     std::printf( "# 3D cube to sphere, then onto a plane (paper Fig. 1): cube %d^3 = %d particles, "
-                 "dx = 1 mm, sigma = 0.07, rho = 1000, Oh = %g, relax %g t_c without gravity, fall "
-                 "R, then %g t_c on the plane (g = 9.81, adhesion for 90 deg); float, "
-                 "per_iteration\n",
+                 "R = capillary length 2.67 mm (Bond 1), sigma = 0.07, rho = 1000, Oh = %g, relax %g "
+                 "t_c without gravity, fall %g R, then %g t_c on the plane (g = 9.81, adhesion for "
+                 "90 deg); float, per_iteration\n",
                  n, n * n * n, o.number( "--oh", 0.05 ), o.number( "--relax", 4.0 ),
-                 o.number( "--after", 1.5 ) );
+                 o.number( "--fall", 4.0 ), o.number( "--after", 1.5 ) );
     std::printf( "# variant                    force   k       filter  sphericity  roughness  "
                  "filament_frac  components  largest  spread/2R  steps  wall[s]\n" );
     const std::string list = o.text( "--variants", "0,1,2,3,4,5" );

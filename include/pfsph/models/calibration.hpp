@@ -23,11 +23,12 @@
 //!
 //! Measured. The particle system is neither uniform nor sharp: the lambda a Laplace test
 //! measures differs from the mean field by a ratio that depends on the dimension, the force,
-//! k and h/dx, not on dx itself (the problem is scale-free at fixed k and h/dx). The ratios
-//! measured by examples/2d/laplace.cpp and examples/3d/laplace.cpp at the default k and
-//! h = 2 dx are in measured_lambda_table; SurfaceTensionModel uses the measured lambda where
-//! (k, h/dx) match an entry and otherwise falls back to mean field times the ratio measured
-//! for that dimension and force at the default k (documented, not validated).
+//! k, h/dx and the drop size R/H, not on dx itself (the problem is scale-free at fixed k and
+//! h/dx). The ratios measured by examples/2d/laplace.cpp and examples/3d/laplace.cpp at the
+//! default k and h = 2 dx are in measured_lambda_table (with the R/H range and the scatter);
+//! SurfaceTensionModel uses the measured lambda where (k, h/dx) match an entry and otherwise
+//! falls back to mean field times the ratio measured for that dimension and force at the
+//! default k (documented, not validated).
 //!
 //! Adhesion. A solid particle b acts on fluid particle i of phase a with c_ab rho_a V_b
 //! (pcisph.hpp): the wall's pairwise strength is c_wa m_a (rho_a V_b). The constants below
@@ -175,27 +176,38 @@ inline double mean_field_lambda( int dim, ForceShape shape, double H )
     return mean_field_lambda_unit( dim, shape ) * std::pow( H, dim + 2 );
 }
 
-//! One measured calibration constant: lambda = ratio * mean_field, measured with a Laplace
-//! fit (Delta p against curvature over several radii) at interaction radius factor k and
-//! support h = h_over_dx * dx, cubic spline kernel, PCISPH (see docs/PAIRWISE_FORCE.md).
+//! One measured calibration constant: lambda = ratio * mean_field, at interaction radius
+//! factor k and support h = h_over_dx * dx, cubic spline kernel, PCISPH, per_iteration.
+//! ratio is the mean over drops of R/H in [r_over_H_min, r_over_H_max] of the per-radius
+//! Laplace estimate sigma_L = p_mech R / (Dim - 1) / sigma_designed, p_mech the interior
+//! mechanical pressure (SPH pressure pairs + cohesion virial, no bulk offset), each drop a
+//! square (cube) relaxed for 3 capillary times (docs/PAIRWISE_FORCE.md has the tables).
+//! spread is the standard deviation over those drops: the relaxed particle arrangement, which
+//! depends on the drop's history, changes sigma_L by that much (the drops are soft solids at
+//! small strain, see the docs); the Kirkwood-Buff tension of the same drops agrees within it.
 struct MeasuredLambda
 {
     int dim;
     ForceShape shape;
-    double k;           //!< interaction_radius_factor of the measurement
-    double h_over_dx;   //!< support_factor of the measurement
-    double lambda_unit; //!< measured lambda / H^(Dim+2)
-    double ratio;       //!< measured / mean field
-    double spread;      //!< relative scatter of the ratio over the fits (one standard deviation)
+    double k;            //!< interaction_radius_factor of the measurement
+    double h_over_dx;    //!< support_factor of the measurement
+    double lambda_unit;  //!< measured lambda / H^(Dim+2)
+    double ratio;        //!< measured / mean field
+    double spread;       //!< relative standard deviation of the ratio over the drops
+    double r_over_H_min; //!< smallest drop used, R / H
+    double r_over_H_max; //!< largest drop used
 };
 
 //! Measured with examples/2d/laplace.cpp --calibrate and examples/3d/laplace.cpp --calibrate
-//! (commands and tables in docs/PAIRWISE_FORCE.md). k: the default (80/30)^(1/Dim).
+//! (c designed from the mean field, per_iteration, Oh = 0.1, tolerance 0.01). k: the default
+//! (80/30)^(1/Dim). 3D: only drops up to R/H = 4.9 (R = 13.6 dx, 10648 particles) fit the
+//! machine; 2D shows that such small drops are softer than large ones (R/H = 5: 0.71 against
+//! 0.97 for R/H = 7 to 14), so the 3D entries hold for drops of that size, not beyond.
 inline constexpr MeasuredLambda measured_lambda_table[] = {
-    { 2, ForceShape::cosine, 1.632993161855452, 2.0, 0.0475678, 1.0, 0.0 },
-    { 2, ForceShape::akinci, 1.632993161855452, 2.0, 0.0245536, 1.0, 0.0 },
-    { 3, ForceShape::cosine, 1.3867225487012693, 2.0, 0.0423574, 1.0, 0.0 },
-    { 3, ForceShape::akinci, 1.3867225487012693, 2.0, 0.0187425, 1.0, 0.0 },
+    { 2, ForceShape::cosine, 1.632993161855452, 2.0, 0.046331, 0.974, 0.13, 7.07, 14.17 },
+    { 2, ForceShape::akinci, 1.632993161855452, 2.0, 0.022970, 0.9355, 0.21, 7.08, 10.02 },
+    { 3, ForceShape::cosine, 1.3867225487012693, 2.0, 0.017367, 0.410, 0.10, 4.92, 4.92 },
+    { 3, ForceShape::akinci, 1.3867225487012693, 2.0, 0.003486, 0.186, 0.20, 4.92, 4.92 },
 };
 
 //! Where a lambda came from.
