@@ -370,7 +370,10 @@ TEST( Runner, BlowUpStopsWithCode2AndKeepsOnlyGoodFrames )
 {
     const fs::path dir = scratch( "blowup" );
     json scene = tiny_scene();
-    scene["gravity"] = { 0.0, -1e12 };
+    // A speed that not even dt_min can resolve (v dt_min > dx): the solver's blow-up test.
+    // (Huge gravity no longer blows up: gravity bounds the time step, and a fluid resting on
+    // its floor stays there at dt_min.)
+    scene["fluid_blocks"][0]["velocity"] = { 2e6, 0.0 };
     const RunResult result = run( dir, scene, dir / "out" );
     EXPECT_EQ( result.code, pfsph::io::exit_blown_up ) << result.messages;
     EXPECT_NE( result.messages.find( "BLOWN UP" ), std::string::npos ) << result.messages;
