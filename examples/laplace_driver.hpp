@@ -22,18 +22,19 @@ namespace st
 
 struct LaplaceParameters
 {
-    double rho = 1000.0;   //!< kg/m^3 (kg/m^2 in 2D)
-    double sigma = 0.07;   //!< N/m (N in 2D)
-    double dx0 = 1e-4;     //!< spacing of level 0, m
+    double rho = 1000.0; //!< kg/m^3 (kg/m^2 in 2D)
+    double sigma = 0.07; //!< N/m (N in 2D)
+    double dx0 = 1e-4;   //!< spacing of level 0, m
     double ohnesorge = 0.1;
-    double duration = 3.0; //!< in capillary times t_c (mode 4 of the square decays in ~t_c / (24 Oh))
+    double duration =
+        3.0; //!< in capillary times t_c (mode 4 of the square decays in ~t_c / (24 Oh))
     double average_from = 0.5; //!< average the pressures over the second half
-    double tolerance = 0.01; //!< PCISPH density tolerance
-    bool mean_field = false; //!< design c from the uncorrected mean field (calibration runs)
+    double tolerance = 0.01;   //!< PCISPH density tolerance
+    bool mean_field = false;   //!< design c from the uncorrected mean field (calibration runs)
     bool once_per_step = false;
     bool filter = false;
-    int trace = 0; //!< print a line every `trace` steps (0: none)
-    double jitter = 0; //!< random initial displacement, in dx
+    int trace = 0;          //!< print a line every `trace` steps (0: none)
+    double jitter = 0;      //!< random initial displacement, in dx
     bool hexagonal = false; //!< 2D: start from a hexagonal disc instead of a square
 };
 
@@ -42,17 +43,19 @@ struct DropRun
     double r_over_H = 0, R = 0, dx = 0;
     int particles = 0;
     long long steps = 0;
-    double p_in = 0, p_in_sd = 0; //!< time mean and standard deviation of the interior mean pressure
-    double p_mech = 0, p_mech_sd = 0; //!< interior mechanical pressure (SPH pairs + cohesion virial)
-    double p_cohesion = 0;        //!< its cohesion (virial) part
-    double theta = 1;             //!< interior V0 sum W (compression)
+    double p_in = 0,
+           p_in_sd = 0; //!< time mean and standard deviation of the interior mean pressure
+    double p_mech = 0,
+           p_mech_sd = 0;  //!< interior mechanical pressure (SPH pairs + cohesion virial)
+    double p_cohesion = 0; //!< its cohesion (virial) part
+    double theta = 1;      //!< interior V0 sum W (compression)
     double sigma_kb = 0, sigma_kb_sd = 0; //!< Kirkwood-Buff tension, time mean and deviation
-    double min_distance = 0;      //!< closest pair at the end, m
-    double close_fraction = 0;    //!< particles whose nearest neighbour is closer than 0.8 dx
-    double roughness = 0;         //!< (max - min) / mean of the outer radius over angular sectors
-    double principal_ratio = 1;   //!< smallest / largest principal radius
+    double min_distance = 0;              //!< closest pair at the end, m
+    double close_fraction = 0;  //!< particles whose nearest neighbour is closer than 0.8 dx
+    double roughness = 0;       //!< (max - min) / mean of the outer radius over angular sectors
+    double principal_ratio = 1; //!< smallest / largest principal radius
     double max_speed = 0, rms_speed = 0; //!< at the end, m/s
-    double u_cap = 0;             //!< sqrt(sigma / (rho R))
+    double u_cap = 0;                    //!< sqrt(sigma / (rho R))
     double density_error = 0, iterations = 0;
     double wall = 0;
     double c = 0;
@@ -70,8 +73,8 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     const double H = model.interaction_radius();
     const double R_target = r_over_H * H;
     // square side n dx with area pi R^2, cube side with volume 4/3 pi R^3
-    const double side_per_R = Dim == 2 ? std::sqrt( pfsph::pi<double> )
-                                       : std::cbrt( 4.0 * pfsph::pi<double> / 3.0 );
+    const double side_per_R =
+        Dim == 2 ? std::sqrt( pfsph::pi<double> ) : std::cbrt( 4.0 * pfsph::pi<double> / 3.0 );
     const int n = std::max( 2, static_cast<int>( std::lround( side_per_R * R_target / dx ) ) );
     const double R = n * dx / side_per_R;
     out.R = R;
@@ -83,8 +86,8 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     cfg.spacing = Scalar( dx );
     cfg.viscosity = Scalar( par.ohnesorge * std::sqrt( par.sigma * R / par.rho ) );
     cfg.density_tolerance = Scalar( par.tolerance );
-    cfg.dt_max = Scalar( time_step_limit( par.rho * R * R * R / par.sigma, dx, double( cfg.viscosity ),
-                                          out.c, par.rho, Dim ) );
+    cfg.dt_max = Scalar( time_step_limit( par.rho * R * R * R / par.sigma, dx,
+                                          double( cfg.viscosity ), out.c, par.rho, Dim ) );
     cfg.evaluation = par.once_per_step ? pfsph::InteractionEvaluation::once_per_step
                                        : pfsph::InteractionEvaluation::per_iteration;
     for ( int d = 0; d < Dim; ++d )
@@ -157,11 +160,12 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
             const auto mp = mechanical_pressure( solver, s, m.centre, 0.5 * R, out.c, par.rho );
             const double sk = par.sigma * ( Dim - 1 ) / R;
             std::printf( "  trace step %lld t/tc %.3f dt %.3g its %d err %.4f vmax %.4g amax %.4g "
-                         "p_in/sk %.5g p_mech/sk %.4f p_coh/sk %.4f theta %.5f rough %.4f outer %.4g..%.4g R\n",
+                         "p_in/sk %.5g p_mech/sk %.4f p_coh/sk %.4f theta %.5f rough %.4f outer "
+                         "%.4g..%.4g R\n",
                          steps, solver.time() / tc, r.dt, r.iterations, r.density_error,
                          r.max_speed, r.max_acceleration, m.p_interior / sk, ( mp[0] + mp[1] ) / sk,
-                         mp[1] / sk, mp[2], m.sector_mean > 0 ?
-                         ( m.sector_max - m.sector_min ) / m.sector_mean : 0.0,
+                         mp[1] / sk, mp[2],
+                         m.sector_mean > 0 ? ( m.sector_max - m.sector_min ) / m.sector_mean : 0.0,
                          m.sector_min / R, m.sector_max / R );
         }
         if ( solver.time() >= t_avg )
@@ -207,7 +211,8 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
         for ( int i = 0; i < static_cast<int>( s.x.size() ); ++i )
         {
             bool near = false;
-            grid.for_neighbours( i, 0.8 * dx, [&]( int, const pfsph::Vec<Dim, double>&, double ) { near = true; } );
+            grid.for_neighbours(
+                i, 0.8 * dx, [&]( int, const pfsph::Vec<Dim, double>&, double ) { near = true; } );
             close += near ? 1 : 0;
         }
         out.close_fraction = double( close ) / double( s.x.size() );
@@ -223,7 +228,7 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
 //! The outcome of a Laplace study.
 struct LaplaceSummary
 {
-    double sigma_sph = 0;  //!< slope of the SPH interior pressure against kappa (all radii, level 0)
+    double sigma_sph = 0; //!< slope of the SPH interior pressure against kappa (all radii, level 0)
     double sigma_mech = 0; //!< slope of the mechanical interior pressure
     double intercept_sph = 0, intercept_mech = 0;
     double lambda_ratio = 0; //!< measured lambda / mean field (from sigma_mech)
@@ -239,8 +244,8 @@ template <int Dim, class Scalar, class Force, class Filter = pfsph::NoFilter>
 LaplaceSummary laplace_study( const std::vector<double>& radii_over_H0, int levels,
                               const LaplaceParameters& par )
 {
-    const pfsph::SurfaceTensionModel model0( Dim, pfsph::force_shape_of<Force>::value, par.dx0,
-                                             0.0, 2.0, par.mean_field );
+    const pfsph::SurfaceTensionModel model0( Dim, pfsph::force_shape_of<Force>::value, par.dx0, 0.0,
+                                             2.0, par.mean_field );
     const double H0 = model0.interaction_radius();
     std::printf( "# %dD Laplace, force %s, k = %.4f, h = 2 dx, H/dx = %.4f, %s, %s, sigma = %g, "
                  "rho = %g, Oh = %g, %g t_c (average over the last %.0f%%), tolerance %g, "
@@ -259,17 +264,19 @@ LaplaceSummary laplace_study( const std::vector<double>& radii_over_H0, int leve
         // every run at dx0: R/H sets R/dx, which is all that matters (file comment)
         DropRun r = run_laplace_drop<Dim, Scalar, Force, Filter>( r_over_H, par.dx0, par );
         const double pk = par.sigma * ( Dim - 1 ) / r.R; // designed sigma kappa
-        std::printf( "%6.2f %6.1f %6d %6lld %8.4f %8.4f %10.4f %10.4f %8.4f %9.4f %7.4f %7.4f %7.4f %7.4f %7.4f "
+        std::printf( "%6.2f %6.1f %6d %6lld %8.4f %8.4f %10.4f %10.4f %8.4f %9.4f %7.4f %7.4f "
+                     "%7.4f %7.4f %7.4f "
                      "%5.1f %7.1f %s\n",
                      r.r_over_H, r.R / r.dx, r.particles, r.steps, r.sigma_kb / par.sigma,
-                     r.sigma_kb_sd / par.sigma, r.p_in / pk, r.p_mech / pk,
-                     r.p_mech_sd / pk, r.p_cohesion / pk, r.theta, r.roughness, r.principal_ratio,
+                     r.sigma_kb_sd / par.sigma, r.p_in / pk, r.p_mech / pk, r.p_mech_sd / pk,
+                     r.p_cohesion / pk, r.theta, r.roughness, r.principal_ratio,
                      r.max_speed / r.u_cap, r.rms_speed / r.u_cap, r.iterations, r.wall,
                      r.blown_up ? "BLOWN UP" : "" );
         std::fflush( stdout );
         return cache.emplace( key, r ).first->second;
     };
-    std::printf( "#  R/H   R/dx      N  steps  s_KB/s   sd/s    p_sph/sk  p_mech/sk  sd/sk  p_coh/sk   theta  rough"
+    std::printf( "#  R/H   R/dx      N  steps  s_KB/s   sd/s    p_sph/sk  p_mech/sk  sd/sk  "
+                 "p_coh/sk   theta  rough"
                  "  a_min/a_max  umax/uc urms/uc iters wall[s]\n"
                  "#  (sk = designed sigma kappa; p_sph: mean SPH pressure of r < R/2, p_mech = SPH "
                  "pairs + cohesion virial there; rough = (max-min)/mean outer radius of 48 sectors;"
@@ -301,8 +308,9 @@ LaplaceSummary laplace_study( const std::vector<double>& radii_over_H0, int leve
     Clock total;
     const Fit all = fit( radii_over_H0, 1.0 );
     std::vector<Fit> rows;
-    const std::vector<double> three(
-        radii_over_H0.begin(), radii_over_H0.begin() + std::min<std::size_t>( 3, radii_over_H0.size() ) );
+    const std::vector<double> three( radii_over_H0.begin(),
+                                     radii_over_H0.begin() +
+                                         std::min<std::size_t>( 3, radii_over_H0.size() ) );
     for ( int l = 0; l < levels; ++l )
         rows.push_back( fit( three, std::pow( std::sqrt( 2.0 ), l ) ) );
     LaplaceSummary out;
@@ -315,17 +323,19 @@ LaplaceSummary laplace_study( const std::vector<double>& radii_over_H0, int leve
     std::printf( "# fit over R/H =" );
     for ( double r : radii_over_H0 )
         std::printf( " %.2f", r );
-    std::printf( " at dx0:\n#   mechanical pressure: sigma_eff / sigma = %.5f, intercept = %.4f "
-                 "sigma kappa(R_min), rms residual %.4f\n#   SPH pressure alone:  sigma_eff / sigma "
-                 "= %.5f, intercept = %.4f sigma kappa(R_min), rms residual %.4f\n",
-                 all.mech[1] / par.sigma, all.mech[0] / sk0, all.mech[2] / sk0,
-                 all.sph[1] / par.sigma, all.sph[0] / sk0, all.sph[2] / sk0 );
+    std::printf(
+        " at dx0:\n#   mechanical pressure: sigma_eff / sigma = %.5f, intercept = %.4f "
+        "sigma kappa(R_min), rms residual %.4f\n#   SPH pressure alone:  sigma_eff / sigma "
+        "= %.5f, intercept = %.4f sigma kappa(R_min), rms residual %.4f\n",
+        all.mech[1] / par.sigma, all.mech[0] / sk0, all.mech[2] / sk0, all.sph[1] / par.sigma,
+        all.sph[0] / sk0, all.sph[2] / sk0 );
     const double c0 = model0.cohesion_for( par.sigma, par.rho );
     const double lambda_eff = all.mech[1] / ( par.rho * par.rho * c0 );
     out.lambda_ratio = lambda_eff / model0.mean_field();
-    std::printf( "# measured lambda / H^%d = %.6f, measured / mean field = %.5f (mean field %.6f)\n",
-                 Dim + 2, lambda_eff / std::pow( H0, Dim + 2 ), out.lambda_ratio,
-                 model0.mean_field() / std::pow( H0, Dim + 2 ) );
+    std::printf(
+        "# measured lambda / H^%d = %.6f, measured / mean field = %.5f (mean field %.6f)\n",
+        Dim + 2, lambda_eff / std::pow( H0, Dim + 2 ), out.lambda_ratio,
+        model0.mean_field() / std::pow( H0, Dim + 2 ) );
     std::printf( "# resolution study: the physical radii R/H0 = first three, spacing dx0 / "
                  "sqrt(2)^level\n# level  R_min/dx  sigma_mech/sigma  error[%%]  sigma_sph/sigma"
                  "  error[%%]  wall[s]\n" );

@@ -138,19 +138,20 @@ Snapshot<Solver::dim, typename Solver::scalar_type> snapshot( const Solver& s )
 struct DropMeasures
 {
     double centre[3] = { 0, 0, 0 };
-    double kinetic = 0;        //!< sum_i |v_i|^2 / 2 (per unit mass: multiply by m)
+    double kinetic = 0; //!< sum_i |v_i|^2 / 2 (per unit mass: multiply by m)
     double max_speed = 0, rms_speed = 0;
     double principal_ratio = 1; //!< sqrt(smallest / largest eigenvalue of the position covariance)
     double principal[3] = { 0, 0, 0 }; //!< sqrt(eigenvalues) of the covariance, descending
     double sector_min = 0, sector_max = 0, sector_mean = 0; //!< outer radius over angular sectors
-    double p_interior = 0;     //!< mean pressure of particles with |x - centre| < 0.5 R
+    double p_interior = 0; //!< mean pressure of particles with |x - centre| < 0.5 R
     int interior = 0;
     double second_moment_radius = 0; //!< sqrt((Dim + 2) / Dim <|x - c|^2>): R of a uniform ball
 };
 
 //! `radius` (nominal drop radius) sets the interior (r < 0.5 radius) for the mean pressure.
 template <int Dim, class Scalar>
-DropMeasures measure_drop( const Snapshot<Dim, Scalar>& s, double radius, int sectors = Dim == 2 ? 48 : 16 )
+DropMeasures measure_drop( const Snapshot<Dim, Scalar>& s, double radius,
+                           int sectors = Dim == 2 ? 48 : 16 )
 {
     DropMeasures m;
     const int n = static_cast<int>( s.x.size() );
@@ -184,7 +185,7 @@ DropMeasures measure_drop( const Snapshot<Dim, Scalar>& s, double radius, int se
             m.interior += 1;
         }
         const double phi = std::atan2( d[1], d[0] ) + pfsph::pi<double>;
-        int a = std::min( sectors - 1, static_cast<int>( phi / ( 2 * pfsph::pi<double> ) * sectors ) );
+        int a = std::min( sectors - 1, static_cast<int>( phi / (2 * pfsph::pi<double>)*sectors ) );
         int b = 0;
         if ( Dim == 3 && r > 0 )
         {
@@ -256,8 +257,8 @@ double min_pair_distance( const std::vector<Vec<Dim, Scalar>>& x, double cell )
                 {
                     int q[3] = { c[0] + a, c[1] + b, Dim == 3 ? c[2] + e : 0 };
                     const long long h = hash( q );
-                    auto it = std::lower_bound( order.begin(), order.end(),
-                                                std::make_pair( h, -1 ) );
+                    auto it =
+                        std::lower_bound( order.begin(), order.end(), std::make_pair( h, -1 ) );
                     for ( ; it != order.end() && it->first == h; ++it )
                     {
                         const int j = it->second;
@@ -284,8 +285,7 @@ struct HostGrid
     const std::vector<Vec<Dim, Scalar>>* x = nullptr;
 
     HostGrid( const std::vector<Vec<Dim, Scalar>>& points, double cell_size )
-        : cell( cell_size )
-        , x( &points )
+        : cell( cell_size ), x( &points )
     {
         double hi[3] = { 0, 0, 0 };
         for ( int d = 0; d < Dim; ++d )
@@ -346,7 +346,8 @@ struct HostGrid
                         inside = inside && q[d] >= 0 && q[d] < n[d];
                     if ( !inside )
                         continue;
-                    const int cell_id = Dim == 3 ? ( q[2] * n[1] + q[1] ) * n[0] + q[0] : q[1] * n[0] + q[0];
+                    const int cell_id =
+                        Dim == 3 ? ( q[2] * n[1] + q[1] ) * n[0] + q[0] : q[1] * n[0] + q[0];
                     for ( int k = start[cell_id]; k < start[cell_id + 1]; ++k )
                     {
                         const int j = index[k];
@@ -374,9 +375,10 @@ struct HostGrid
 //! cohesion part, V0 sum W}, means over the region. In a static drop its time mean is the
 //! Laplace pressure sigma kappa: the bulk virial of the cohesion is carried by the SPH part.
 template <class Solver>
-std::array<double, 3> mechanical_pressure( const Solver& solver,
-                                           const Snapshot<Solver::dim, typename Solver::scalar_type>& s,
-                                           const double* centre, double r_max, double c, double rho )
+std::array<double, 3>
+mechanical_pressure( const Solver& solver,
+                     const Snapshot<Solver::dim, typename Solver::scalar_type>& s,
+                     const double* centre, double r_max, double c, double rho )
 {
     constexpr int Dim = Solver::dim;
     using Force = typename Solver::force_type;
@@ -391,9 +393,8 @@ std::array<double, 3> mechanical_pressure( const Solver& solver,
     for ( int i = 0; i < n; ++i )
     {
         double sum = w.value( 0.0 );
-        grid.for_neighbours( i, h, [&]( int, const pfsph::Vec<Dim, double>&, double r ) {
-            sum += w.value( r );
-        } );
+        grid.for_neighbours(
+            i, h, [&]( int, const pfsph::Vec<Dim, double>&, double r ) { sum += w.value( r ); } );
         theta[i] = v0 * sum;
     }
     double pp = 0, pc = 0, th = 0;
@@ -456,17 +457,19 @@ virial_tensors( const Solver& solver, const Snapshot<Solver::dim, typename Solve
         const double ti = double( s.theta[i] );
         const double pi_ = double( s.p[i] ) / ( ti * ti );
         pfsph::Mat<Dim, double> S = pfsph::Mat<Dim, double>::zero();
-        grid.for_neighbours( i, std::max( h, H ), [&]( int j, const pfsph::Vec<Dim, double>& d, double r ) {
-            pfsph::Vec<Dim, double> a = pfsph::Vec<Dim, double>::zero();
-            if ( r < h )
-            {
-                const double tj = double( s.theta[j] );
-                a += w.gradient( d, r ) * ( -v0 / ( gamma * rho ) * ( pi_ + double( s.p[j] ) / ( tj * tj ) ) );
-            }
-            if ( r < H && r > 0 )
-                a += d * ( c * rho * v0 * Force::shape( r, H ) / r );
-            S.add_outer( d, a, 0.5 * m );
-        } );
+        grid.for_neighbours(
+            i, std::max( h, H ), [&]( int j, const pfsph::Vec<Dim, double>& d, double r ) {
+                pfsph::Vec<Dim, double> a = pfsph::Vec<Dim, double>::zero();
+                if ( r < h )
+                {
+                    const double tj = double( s.theta[j] );
+                    a += w.gradient( d, r ) *
+                         ( -v0 / ( gamma * rho ) * ( pi_ + double( s.p[j] ) / ( tj * tj ) ) );
+                }
+                if ( r < H && r > 0 )
+                    a += d * ( c * rho * v0 * Force::shape( r, H ) / r );
+                S.add_outer( d, a, 0.5 * m );
+            } );
         pfsph::Vec<Dim, double> v{};
         for ( int k = 0; k < Dim; ++k )
             v[k] = double( s.v[i][k] );

@@ -20,7 +20,8 @@ constexpr double kPi = 3.141592653589793238462643383279502884;
 //! int_0^1 q^n cos(a q) dq by repeated integration by parts (closed form).
 double cosine_moment( int n, double a )
 {
-    // I_n = sin(a)/a + (n/a^2) cos(a) - n (n-1) / a^2 I_{n-2}, I_0 = sin(a)/a, I_1 = sin/a + (cos - 1)/a^2
+    // I_n = sin(a)/a + (n/a^2) cos(a) - n (n-1) / a^2 I_{n-2}, I_0 = sin(a)/a, I_1 = sin/a + (cos -
+    // 1)/a^2
     if ( n == 0 )
         return std::sin( a ) / a;
     if ( n == 1 )
@@ -52,7 +53,7 @@ double akinci_moment( int n )
 double closed_form_lambda_unit( int dim, pfsph::ForceShape shape )
 {
     const double m = shape == pfsph::ForceShape::cosine ? cosine_moment( dim + 1, 1.5 * kPi )
-                                                         : akinci_moment( dim + 1 );
+                                                        : akinci_moment( dim + 1 );
     return dim == 2 ? -m / 3.0 : -kPi * m / 8.0;
 }
 
@@ -114,9 +115,10 @@ TEST( Calibration, LambdaScalesWithHToTheDimPlusTwo )
         // the model's H = k h = k * 2 dx
         const pfsph::SurfaceTensionModel m( dim, pfsph::ForceShape::cosine, 1e-4, 0.0, 2.0, true );
         EXPECT_NEAR( m.interaction_radius(), std::pow( 80.0 / 30.0, 1.0 / dim ) * 2e-4, 1e-15 );
-        EXPECT_NEAR( m.lambda(), pfsph::mean_field_lambda( dim, pfsph::ForceShape::cosine,
-                                                          m.interaction_radius() ),
-                     1e-12 * m.lambda() );
+        EXPECT_NEAR(
+            m.lambda(),
+            pfsph::mean_field_lambda( dim, pfsph::ForceShape::cosine, m.interaction_radius() ),
+            1e-12 * m.lambda() );
         EXPECT_EQ( m.source(), pfsph::LambdaSource::mean_field );
     }
 }
@@ -126,7 +128,8 @@ TEST( Calibration, MeasuredTableIsConsistent )
     for ( const auto& e : pfsph::measured_lambda_table )
     {
         const double mf = pfsph::mean_field_lambda_unit( e.dim, e.shape );
-        EXPECT_NEAR( e.lambda_unit, e.ratio * mf, 2e-6 ) << e.dim << "D " << pfsph::to_string( e.shape );
+        EXPECT_NEAR( e.lambda_unit, e.ratio * mf, 2e-6 )
+            << e.dim << "D " << pfsph::to_string( e.shape );
         EXPECT_GT( e.ratio, 0.1 );
         EXPECT_LT( e.ratio, 3.0 );
         EXPECT_GE( e.spread, 0.0 );
@@ -161,10 +164,10 @@ TEST( Calibration, SurfaceTensionRoundTrip )
                                  2 * sigma, 1e-12 * sigma );
                 }
     // c scales as 1 / (rho^2 H^(Dim+2))
-    const double c1 = pfsph::coefficients_for_surface_tension( 0.07, 1000, 1e-3, 3,
-                                                               pfsph::ForceShape::cosine );
-    const double c2 = pfsph::coefficients_for_surface_tension( 0.07, 2000, 2e-3, 3,
-                                                               pfsph::ForceShape::cosine );
+    const double c1 =
+        pfsph::coefficients_for_surface_tension( 0.07, 1000, 1e-3, 3, pfsph::ForceShape::cosine );
+    const double c2 =
+        pfsph::coefficients_for_surface_tension( 0.07, 2000, 2e-3, 3, pfsph::ForceShape::cosine );
     EXPECT_NEAR( c1 / c2, 4.0 * 32.0, 1e-9 );
 }
 
@@ -184,11 +187,12 @@ TEST( Calibration, InterfacialRoundTripAndMatrix )
     EXPECT_NEAR( m.interfacial_tension( c_aa, rho_a, c_bb, rho_b, 0.0 ), 0.1, 1e-12 );
     expect_invalid( [&] { m.interfacial_coefficient( 0.11, c_aa, rho_a, c_bb, rho_b ); },
                     "c_ab < 0" );
-    const pfsph::CoefficientMatrix c = m.fluid_coefficients( { rho_a, rho_b }, { 0.07, 0.03 },
-                                                             { 0, 0.04, 0.04, 0 } );
+    const pfsph::CoefficientMatrix c =
+        m.fluid_coefficients( { rho_a, rho_b }, { 0.07, 0.03 }, { 0, 0.04, 0.04, 0 } );
     EXPECT_NEAR( c( 0, 0 ), c_aa, 1e-9 * c_aa );
     EXPECT_EQ( c( 0, 1 ), c( 1, 0 ) );
-    EXPECT_NEAR( m.interfacial_tension( c( 0, 0 ), rho_a, c( 1, 1 ), rho_b, c( 0, 1 ) ), 0.04, 1e-12 );
+    EXPECT_NEAR( m.interfacial_tension( c( 0, 0 ), rho_a, c( 1, 1 ), rho_b, c( 0, 1 ) ), 0.04,
+                 1e-12 );
 }
 
 TEST( Calibration, ContactAngleRoundTrip )
@@ -235,7 +239,8 @@ TEST( Calibration, ContactAngleRoundTrip )
     ba.c_ab = ab.c_ab;
     ba.c_wa = ab.c_wb;
     ba.c_wb = ab.c_wa;
-    EXPECT_NEAR( pfsph::contact_angle_degrees( ab ) + pfsph::contact_angle_degrees( ba ), 180.0, 1e-9 );
+    EXPECT_NEAR( pfsph::contact_angle_degrees( ab ) + pfsph::contact_angle_degrees( ba ), 180.0,
+                 1e-9 );
 }
 
 TEST( Calibration, BadInputsThrow )
@@ -253,10 +258,12 @@ TEST( Calibration, BadInputsThrow )
     expect_invalid( [&] { pfsph::coefficients_for_surface_tension( 0.07, 1000, 1e-3, 4, cos_ ); },
                     "dimension" );
     for ( double k : { 1.0, 0.5, -1.0, std::nan( "" ) } )
-        expect_invalid( [&] { pfsph::coefficients_for_surface_tension( 0.07, 1000, 1e-3, 2, cos_, k ); },
-                        "k must be > 1" );
-    expect_invalid( [&] { pfsph::coefficients_for_surface_tension( 0.07, 1000, 1e-3, 2, cos_, 1.5, 1.0 ); },
-                    "support_factor" );
+        expect_invalid(
+            [&] { pfsph::coefficients_for_surface_tension( 0.07, 1000, 1e-3, 2, cos_, k ); },
+            "k must be > 1" );
+    expect_invalid(
+        [&] { pfsph::coefficients_for_surface_tension( 0.07, 1000, 1e-3, 2, cos_, 1.5, 1.0 ); },
+        "support_factor" );
     expect_invalid( [&] { pfsph::surface_tension_for( -1.0, 1000, 1e-3, 3, cos_ ); }, "c_aa" );
     expect_invalid( [&] { pfsph::surface_tension_for( 1.0, 1000, 1e-3, 3, cos_, 0.9 ); },
                     "k must be > 1" );
@@ -276,15 +283,16 @@ TEST( Calibration, BadInputsThrow )
     s.c_ab = 1e7;
     s.c_wa = 1e6;
     expect_invalid( [&] { pfsph::contact_angle_cosine( s ); }, "mix" );
-    expect_invalid( [&] { pfsph::interaction_time_step( 0.0, 1000, 1e-3, 2 ); }, "largest coefficient" );
+    expect_invalid( [&] { pfsph::interaction_time_step( 0.0, 1000, 1e-3, 2 ); },
+                    "largest coefficient" );
 }
 
 TEST( Calibration, InteractionTimeStep )
 {
     EXPECT_EQ( pfsph::lattice_neighbours( 2, 1.5 ), 8 );  // 4 at dx, 4 at sqrt(2) dx
     EXPECT_EQ( pfsph::lattice_neighbours( 3, 1.5 ), 18 ); // 6 + 12
-    const double c = pfsph::coefficients_for_surface_tension( 0.07, 1000, 1e-4, 2,
-                                                              pfsph::ForceShape::cosine );
+    const double c =
+        pfsph::coefficients_for_surface_tension( 0.07, 1000, 1e-4, 2, pfsph::ForceShape::cosine );
     const double dt = pfsph::interaction_time_step( c, 1000, 1e-4, 2 );
     EXPECT_GT( dt, 0.0 );
     EXPECT_NEAR( pfsph::interaction_time_step( 4 * c, 1000, 1e-4, 2 ), dt / 2, 1e-12 * dt );

@@ -77,14 +77,16 @@ std::vector<V2> square( int n )
 TEST( SurfaceTension, CoarseLaplaceAndNoClustering )
 {
     st::LaplaceParameters par;
-    const st::DropRun r = st::run_laplace_drop<2, double, pfsph::CosineForce>( 5.0 * std::sqrt( 2.0 ), kDx, par );
+    const st::DropRun r =
+        st::run_laplace_drop<2, double, pfsph::CosineForce>( 5.0 * std::sqrt( 2.0 ), kDx, par );
     ASSERT_FALSE( r.blown_up );
     const double laplace = r.p_mech * r.R / kSigma;
-    std::printf( "coarse Laplace R/H = %.2f: p_mech R / sigma = %.4f, Kirkwood-Buff / sigma = %.4f, "
-                 "p_sph R / sigma = %.3f (bulk offset), umax/uc = %.3f, roughness %.3f, closest pair "
-                 "%.3f dx, nearest neighbour < 0.8 dx for %.4f of the particles\n",
-                 r.r_over_H, laplace, r.sigma_kb / kSigma, r.p_in * r.R / kSigma,
-                 r.max_speed / r.u_cap, r.roughness, r.min_distance / kDx, r.close_fraction );
+    std::printf(
+        "coarse Laplace R/H = %.2f: p_mech R / sigma = %.4f, Kirkwood-Buff / sigma = %.4f, "
+        "p_sph R / sigma = %.3f (bulk offset), umax/uc = %.3f, roughness %.3f, closest pair "
+        "%.3f dx, nearest neighbour < 0.8 dx for %.4f of the particles\n",
+        r.r_over_H, laplace, r.sigma_kb / kSigma, r.p_in * r.R / kSigma, r.max_speed / r.u_cap,
+        r.roughness, r.min_distance / kDx, r.close_fraction );
     EXPECT_NEAR( laplace, 1.0, 0.12 );
     EXPECT_NEAR( r.sigma_kb / kSigma, 1.0, 0.12 );
     // spurious velocities stay well below the capillary velocity
@@ -105,8 +107,8 @@ TEST( SurfaceTension, CoarseLaplaceAndNoClustering )
 TEST( SurfaceTension, CoarseContactAngle90 )
 {
     const int n = 20;
-    const double c_aa = pfsph::coefficients_for_surface_tension( kSigma, kRho, kDx, 2,
-                                                                 pfsph::ForceShape::cosine );
+    const double c_aa =
+        pfsph::coefficients_for_surface_tension( kSigma, kRho, kDx, 2, pfsph::ForceShape::cosine );
     const double c_wa = pfsph::adhesion_for_contact_angle( 90.0, c_aa );
     EXPECT_NEAR( c_wa, 0.5 * c_aa, 1e-9 * c_aa );
     const double R0 = n * kDx / std::sqrt( pfsph::pi<double> );
@@ -118,7 +120,8 @@ TEST( SurfaceTension, CoarseContactAngle90 )
     pfsph::CoefficientMatrix c( 2 );
     c.set( 0, 0, c_aa );
     c.set( 0, 1, c_wa );
-    Solver2<pfsph::CosineForce> solver( cfg, { { "liquid", true, kRho }, { "wall", false, kRho } }, c );
+    Solver2<pfsph::CosineForce> solver( cfg, { { "liquid", true, kRho }, { "wall", false, kRho } },
+                                        c );
     std::vector<V2> x, xs;
     for ( int j = 0; j < n; ++j )
         for ( int i = 0; i < n; ++i )
@@ -126,8 +129,8 @@ TEST( SurfaceTension, CoarseContactAngle90 )
     for ( int l = 0; l < 3; ++l )
         for ( int i = -2 * n; i < 2 * n; ++i )
             xs.push_back( V2{ { ( i + 0.5 ) * kDx, -( l + 0.5 ) * kDx } } );
-    solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ), std::vector<int>( x.size(), 0 ),
-                          xs, std::vector<int>( xs.size(), 1 ) );
+    solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ),
+                          std::vector<int>( x.size(), 0 ), xs, std::vector<int>( xs.size(), 1 ) );
     double sum = 0, weight = 0;
     while ( solver.time() < 12 * tc )
     {
@@ -147,7 +150,8 @@ TEST( SurfaceTension, CoarseContactAngle90 )
                 }
             }
             const double theta =
-                2 * std::atan( ( top + 0.5 * kDx ) / ( 0.5 * ( hi - lo ) + 0.5 * kDx ) ) * 180 / pfsph::pi<double>;
+                2 * std::atan( ( top + 0.5 * kDx ) / ( 0.5 * ( hi - lo ) + 0.5 * kDx ) ) * 180 /
+                pfsph::pi<double>;
             sum += r.dt * theta;
             weight += r.dt;
         }
@@ -171,7 +175,8 @@ TEST( SurfaceTension, TenTimesDesignedCohesionIsStable )
     cm.set( 0, 0, c );
     Solver2<pfsph::CosineForce> solver( cfg, { { "liquid", true, kRho } }, cm );
     const auto x = square( n );
-    solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ), std::vector<int>( x.size(), 0 ) );
+    solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ),
+                          std::vector<int>( x.size(), 0 ) );
     double vmax = 0;
     for ( int k = 0; k < 2000; ++k )
     {
@@ -184,7 +189,8 @@ TEST( SurfaceTension, TenTimesDesignedCohesionIsStable )
     EXPECT_EQ( solver.fluid().count, n * n );
     // sigma 10x: capillary velocity sqrt(10) larger; speeds stay below it
     const double uc = std::sqrt( 10 * kSigma / ( kRho * R ) );
-    std::printf( "10x cohesion: dt %.3g s, max speed in steps 1000-2000 %.3f uc\n", double( cfg.dt_max ), vmax / uc );
+    std::printf( "10x cohesion: dt %.3g s, max speed in steps 1000-2000 %.3f uc\n",
+                 double( cfg.dt_max ), vmax / uc );
     EXPECT_LT( vmax, uc );
 }
 
@@ -204,9 +210,11 @@ TEST( SurfaceTension, InteractionRadiusFactorRange )
         Solver2<pfsph::CosineForce> solver( cfg, { { "liquid", true, kRho } }, cm );
         EXPECT_NEAR( double( solver.interaction_radius() ), k * 2 * kDx, 1e-12 );
         const auto x = square( n );
-        solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ), std::vector<int>( x.size(), 0 ) );
+        solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ),
+                              std::vector<int>( x.size(), 0 ) );
         for ( int s = 0; s < 200; ++s )
-            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok ) << "k = " << k << ", step " << s;
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok )
+                << "k = " << k << ", step " << s;
         EXPECT_TRUE( state_finite( solver ) ) << "k = " << k;
     }
 }
@@ -214,12 +222,13 @@ TEST( SurfaceTension, InteractionRadiusFactorRange )
 // A lone particle with the filter: no neighbours, singular covariance -> T = I, no force, no NaN.
 TEST( SurfaceTension, LoneParticleWithFilter )
 {
-    const double c = pfsph::coefficients_for_surface_tension( kSigma, kRho, kDx, 2,
-                                                              pfsph::ForceShape::cosine );
+    const double c =
+        pfsph::coefficients_for_surface_tension( kSigma, kRho, kDx, 2, pfsph::ForceShape::cosine );
     auto cfg = drop_config( 10 * kDx, c, 0.1 );
     pfsph::CoefficientMatrix cm( 1 );
     cm.set( 0, 0, c );
-    Solver2<pfsph::CosineForce, pfsph::AnisotropicFilter> solver( cfg, { { "liquid", true, kRho } }, cm );
+    Solver2<pfsph::CosineForce, pfsph::AnisotropicFilter> solver( cfg, { { "liquid", true, kRho } },
+                                                                  cm );
     solver.set_particles( { V2::zero() }, { V2::zero() }, { 0 } );
     for ( int s = 0; s < 20; ++s )
         ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
@@ -239,8 +248,8 @@ TEST( SurfaceTension, LoneParticleWithFilter )
 template <class Filter>
 void sheet_stays_finite()
 {
-    const double c = pfsph::coefficients_for_surface_tension( kSigma, kRho, kDx, 2,
-                                                              pfsph::ForceShape::cosine );
+    const double c =
+        pfsph::coefficients_for_surface_tension( kSigma, kRho, kDx, 2, pfsph::ForceShape::cosine );
     auto cfg = drop_config( 20 * kDx, c, 0.1 );
     pfsph::CoefficientMatrix cm( 1 );
     cm.set( 0, 0, c );
@@ -248,7 +257,8 @@ void sheet_stays_finite()
     std::vector<V2> x;
     for ( int i = 0; i < 40; ++i )
         x.push_back( V2{ { ( i - 19.5 ) * kDx, 0.0 } } );
-    solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ), std::vector<int>( x.size(), 0 ) );
+    solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ),
+                          std::vector<int>( x.size(), 0 ) );
     for ( int s = 0; s < 1000; ++s )
         ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok ) << "step " << s;
     EXPECT_TRUE( state_finite( solver ) );
@@ -260,8 +270,14 @@ void sheet_stays_finite()
     EXPECT_LT( extent, 25 * kDx ); // it contracts (or stays), it does not explode
 }
 
-TEST( SurfaceTension, SheetOneParticleThick ) { sheet_stays_finite<pfsph::NoFilter>(); }
-TEST( SurfaceTension, SheetOneParticleThickWithFilter ) { sheet_stays_finite<pfsph::AnisotropicFilter>(); }
+TEST( SurfaceTension, SheetOneParticleThick )
+{
+    sheet_stays_finite<pfsph::NoFilter>();
+}
+TEST( SurfaceTension, SheetOneParticleThickWithFilter )
+{
+    sheet_stays_finite<pfsph::AnisotropicFilter>();
+}
 
 // A long run: 10^4 steps of a coarse drop (12 x 12 particles, R = 6.8 dx; 10^5 steps are too
 // long for CI) without blow-up, particle loss or drift of the centre of mass. Without the
@@ -270,8 +286,8 @@ TEST( SurfaceTension, LongDropRunWithoutDrift )
 {
     const int n = 12;
     const double R = n * kDx / std::sqrt( pfsph::pi<double> );
-    const double c = pfsph::coefficients_for_surface_tension( kSigma, kRho, kDx, 2,
-                                                              pfsph::ForceShape::cosine );
+    const double c =
+        pfsph::coefficients_for_surface_tension( kSigma, kRho, kDx, 2, pfsph::ForceShape::cosine );
     auto cfg = drop_config( R, c, 0.1 );
     pfsph::CoefficientMatrix cm( 1 );
     cm.set( 0, 0, c );
@@ -279,7 +295,8 @@ TEST( SurfaceTension, LongDropRunWithoutDrift )
     auto x = square( n );
     for ( auto& p : x )
         p[0] += 0.3 * kDx; // off the origin, no symmetry to lean on
-    solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ), std::vector<int>( x.size(), 0 ) );
+    solver.set_particles( x, std::vector<V2>( x.size(), V2::zero() ),
+                          std::vector<int>( x.size(), 0 ) );
     auto com = [&]() {
         const auto s = st::snapshot( solver );
         V2 m = V2::zero();

@@ -4,7 +4,8 @@
 //! resolutions (the same physical radii at dx0, dx0/sqrt(2), dx0/2).
 //!
 //! Usage: laplace [--force cosine|akinci] [--calibrate] [--float] [--once]
-//!                [--sigma 0.07] [--oh 0.1] [--tc 3] [--levels 3] [--radii 5,7.07,10,14.1] [--tolerance 0.01]
+//!                [--sigma 0.07] [--oh 0.1] [--tc 3] [--levels 3] [--radii 5,7.07,10,14.1]
+//!                [--tolerance 0.01]
 //! --calibrate designs c with the uncorrected mean-field lambda and prints the measured ratio
 //! that calibration.hpp ships; without it c comes from the shipped table and the goal is
 //! |sigma_eff / sigma - 1| < 3 %.
@@ -53,10 +54,10 @@ int main( int argc, char** argv )
     st::LaplaceSummary sum;
     if ( force == "akinci" )
         sum = o.has( "--float" ) ? study<float, pfsph::AkinciForce>( o, par, levels )
-                                   : study<double, pfsph::AkinciForce>( o, par, levels );
+                                 : study<double, pfsph::AkinciForce>( o, par, levels );
     else
         sum = o.has( "--float" ) ? study<float, pfsph::CosineForce>( o, par, levels )
-                                   : study<double, pfsph::CosineForce>( o, par, levels );
+                                 : study<double, pfsph::CosineForce>( o, par, levels );
     const double ratio = sum.sigma_mech / par.sigma;
     if ( !par.mean_field )
         std::printf( "# goal |sigma_eff / sigma - 1| < 3%%: %s (%.2f %%)\n",

@@ -48,8 +48,8 @@ struct Result
 template <class Force>
 Result run( double r_over_H, const st::Options& o )
 {
-    using Solver = pfsph::PcisphSolver<2, double, Kokkos::DefaultExecutionSpace,
-                                       pfsph::CubicSpline, Force>;
+    using Solver =
+        pfsph::PcisphSolver<2, double, Kokkos::DefaultExecutionSpace, pfsph::CubicSpline, Force>;
     Result out;
     const double rho = 1000, sigma = 0.07, dx = 1e-4;
     const pfsph::SurfaceTensionModel model( 2, pfsph::force_shape_of<Force>::value, dx );
@@ -80,7 +80,8 @@ Result run( double r_over_H, const st::Options& o )
         const int counts[3] = { n, n, 1 };
         const double centre[3] = { 0, 0, 0 };
         auto x = st::block<2, double>( counts, dx, centre );
-        relax.set_particles( x, std::vector<V>( x.size(), V::zero() ), std::vector<int>( x.size(), 0 ) );
+        relax.set_particles( x, std::vector<V>( x.size(), V::zero() ),
+                             std::vector<int>( x.size(), 0 ) );
         out.particles = static_cast<int>( x.size() );
     }
     while ( relax.time() < 3.0 * tc )
@@ -148,7 +149,8 @@ Result run( double r_over_H, const st::Options& o )
         }
     for ( std::size_t i = 1; i < t.size(); ++i )
         if ( ( def[i - 1] > 0 ) != ( def[i] > 0 ) )
-            cross.push_back( t[i - 1] + ( t[i] - t[i - 1] ) * def[i - 1] / ( def[i - 1] - def[i] ) );
+            cross.push_back( t[i - 1] +
+                             ( t[i] - t[i - 1] ) * def[i - 1] / ( def[i - 1] - def[i] ) );
     out.ke_peaks = static_cast<int>( peaks.size() );
     out.crossings = static_cast<int>( cross.size() );
     if ( peaks.size() >= 2 )
@@ -177,25 +179,27 @@ int main( int argc, char** argv )
     const auto radii = list( o.text( "--radii", "5,7.07,10" ) );
     const double ratio = o.number( "--sigma-eff", 1.0 );
     const std::string force = o.text( "--force", "cosine" );
-    std::printf( "# 2D oscillating drop n = 2, force %s, default k, h = 2 dx, double, %s, eps = %g, "
-                 "Oh = %g, sigma = 0.07, rho = 1000; sigma_eff / sigma = %g for the second analytic "
-                 "period\n",
-                 force.c_str(), o.has( "--once" ) ? "once_per_step" : "per_iteration",
-                 o.number( "--eps", 0.05 ), o.number( "--oh", 0.01 ), ratio );
-    std::printf( "#  R/H   R/dx      N  T_ke/T_sigma  err[%%]  T_ke/T_eff  err[%%]  T_shape/T_sigma  "
-                 "KE_peaks  D_last/D_first  steps  wall[s]\n" );
+    std::printf(
+        "# 2D oscillating drop n = 2, force %s, default k, h = 2 dx, double, %s, eps = %g, "
+        "Oh = %g, sigma = 0.07, rho = 1000; sigma_eff / sigma = %g for the second analytic "
+        "period\n",
+        force.c_str(), o.has( "--once" ) ? "once_per_step" : "per_iteration",
+        o.number( "--eps", 0.05 ), o.number( "--oh", 0.01 ), ratio );
+    std::printf(
+        "#  R/H   R/dx      N  T_ke/T_sigma  err[%%]  T_ke/T_eff  err[%%]  T_shape/T_sigma  "
+        "KE_peaks  D_last/D_first  steps  wall[s]\n" );
     int met = 0, total = 0;
     for ( double rH : radii )
     {
-        const Result r = force == "akinci" ? run<pfsph::AkinciForce>( rH, o )
-                                           : run<pfsph::CosineForce>( rH, o );
+        const Result r =
+            force == "akinci" ? run<pfsph::AkinciForce>( rH, o ) : run<pfsph::CosineForce>( rH, o );
         const double t_eff = r.analytic / std::sqrt( ratio );
         const double e1 = 100 * ( r.period_ke / r.analytic - 1 );
         const double e2 = 100 * ( r.period_ke / t_eff - 1 );
         std::printf( "%6.2f %6.1f %6d %13.4f %7.2f %11.4f %7.2f %16.4f %9d %15.3f %6lld %8.1f %s\n",
                      rH, r.R / 1e-4, r.particles, r.period_ke / r.analytic, e1, r.period_ke / t_eff,
-                     e2, r.period_shape / r.analytic, r.ke_peaks, r.amplitude_decay, r.steps, r.wall,
-                     r.blown_up ? "BLOWN UP" : "" );
+                     e2, r.period_shape / r.analytic, r.ke_peaks, r.amplitude_decay, r.steps,
+                     r.wall, r.blown_up ? "BLOWN UP" : "" );
         std::fflush( stdout );
         ++total;
         met += ( !r.blown_up && std::fabs( e2 ) < 3.0 ) ? 1 : 0;

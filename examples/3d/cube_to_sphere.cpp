@@ -1,11 +1,11 @@
 //! The paper's Fig. 1 (VALIDATION.md item 5): a cube of liquid relaxes to a sphere without
 //! gravity, then falls onto a plane (3 layers of solid particles on the fluid lattice,
 //! SolidVolume::rest, adhesion for 90 degrees). The drop radius is the capillary length
-//! (Bond number 1 on the plane); it falls 4 R (Weber number about 8 at impact). Six variants: the cosine and the Akinci force,
-//! each "original" (k = 1.0001: the solver needs k > 1, so the interaction radius is h plus
-//! 1e-4 h), "refined" (default k = (80/30)^(1/3) = 1.387) and refined with the anisotropic
-//! filter (eta = 0.2, s_min = 0.5 relative to the largest eigenvalue). Every variant gets the
-//! same designed sigma (c from calibration.hpp at its own k).
+//! (Bond number 1 on the plane); it falls 4 R (Weber number about 8 at impact). Six variants: the
+//! cosine and the Akinci force, each "original" (k = 1.0001: the solver needs k > 1, so the
+//! interaction radius is h plus 1e-4 h), "refined" (default k = (80/30)^(1/3) = 1.387) and refined
+//! with the anisotropic filter (eta = 0.2, s_min = 0.5 relative to the largest eigenvalue). Every
+//! variant gets the same designed sigma (c from calibration.hpp at its own k).
 //!
 //! Metrics. Relaxed shape: sphericity = smallest / largest principal radius of the position
 //! covariance, and the outer-radius roughness (max - min) / mean over 48 solid-angle sectors.
@@ -99,10 +99,11 @@ Metrics run( double k, int n, const st::Options& o )
     cfg.interaction_radius_factor = Scalar( model.k() );
     cfg.viscosity = Scalar( o.number( "--oh", 0.05 ) * std::sqrt( sigma * R / rho ) );
     cfg.solid_volume = pfsph::SolidVolume::rest;
-    cfg.dt_max = Scalar( std::min( st::time_step_limit( tc * tc, dx, double( cfg.viscosity ), c_aa, rho, 3 ),
-                                   pfsph::interaction_time_step( c_aa, rho, dx, 3, model.k() ) ) );
+    cfg.dt_max =
+        Scalar( std::min( st::time_step_limit( tc * tc, dx, double( cfg.viscosity ), c_aa, rho, 3 ),
+                          pfsph::interaction_time_step( c_aa, rho, dx, 3, model.k() ) ) );
     const double gap = o.number( "--fall", 4.0 ) * R; // between the sphere's bottom and the plane
-    const double floor_y = -R - gap;                   // wall surface
+    const double floor_y = -R - gap;                  // wall surface
     for ( int d = 0; d < 3; ++d )
     {
         cfg.domain_lo[d] = Scalar( -8 * R );
@@ -121,7 +122,8 @@ Metrics run( double k, int n, const st::Options& o )
         const int counts[3] = { n, n, n };
         const double centre[3] = { 0, 0, 0 };
         auto x = st::block<3, Scalar>( counts, dx, centre );
-        relax.set_particles( x, std::vector<V>( x.size(), V::zero() ), std::vector<int>( x.size(), 0 ) );
+        relax.set_particles( x, std::vector<V>( x.size(), V::zero() ),
+                             std::vector<int>( x.size(), 0 ) );
     }
     while ( relax.time() < o.number( "--relax", 4.0 ) * tc )
     {
@@ -150,8 +152,8 @@ Metrics run( double k, int n, const st::Options& o )
     for ( auto& p : s.x )
         for ( int d = 0; d < 3; ++d )
             p[d] -= Scalar( m.centre[d] );
-    drop.set_particles( s.x, std::vector<V>( s.x.size(), V::zero() ), std::vector<int>( s.x.size(), 0 ),
-                        xs, std::vector<int>( xs.size(), 1 ) );
+    drop.set_particles( s.x, std::vector<V>( s.x.size(), V::zero() ),
+                        std::vector<int>( s.x.size(), 0 ), xs, std::vector<int>( xs.size(), 1 ) );
     // free fall over the gap, then `after` t_c on the plane
     const double fall = std::sqrt( 2.0 * gap / g );
     while ( drop.time() < fall + o.number( "--after", 1.5 ) * tc )
@@ -185,12 +187,13 @@ int main( int argc, char** argv )
     const st::Options o{ argc, argv };
     const int n = static_cast<int>( o.number( "--n", 14 ) );
     const double k_default = pfsph::default_interaction_radius_factor<3>();
-    std::printf( "# 3D cube to sphere, then onto a plane (paper Fig. 1): cube %d^3 = %d particles, "
-                 "R = capillary length 2.67 mm (Bond 1), sigma = 0.07, rho = 1000, Oh = %g, relax %g "
-                 "t_c without gravity, fall %g R, then %g t_c on the plane (g = 9.81, adhesion for "
-                 "90 deg); float, per_iteration\n",
-                 n, n * n * n, o.number( "--oh", 0.05 ), o.number( "--relax", 4.0 ),
-                 o.number( "--fall", 4.0 ), o.number( "--after", 1.5 ) );
+    std::printf(
+        "# 3D cube to sphere, then onto a plane (paper Fig. 1): cube %d^3 = %d particles, "
+        "R = capillary length 2.67 mm (Bond 1), sigma = 0.07, rho = 1000, Oh = %g, relax %g "
+        "t_c without gravity, fall %g R, then %g t_c on the plane (g = 9.81, adhesion for "
+        "90 deg); float, per_iteration\n",
+        n, n * n * n, o.number( "--oh", 0.05 ), o.number( "--relax", 4.0 ),
+        o.number( "--fall", 4.0 ), o.number( "--after", 1.5 ) );
     std::printf( "# variant                    force   k       filter  sphericity  roughness  "
                  "filament_frac  components  largest  spread/2R  steps  wall[s]\n" );
     const std::string list = o.text( "--variants", "0,1,2,3,4,5" );

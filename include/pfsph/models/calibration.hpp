@@ -213,9 +213,9 @@ inline constexpr MeasuredLambda measured_lambda_table[] = {
 //! Where a lambda came from.
 enum class LambdaSource
 {
-    measured,           //!< a table entry with this k and h/dx
-    mean_field_ratio,   //!< mean field times the ratio measured at the default k (other k, h/dx)
-    mean_field          //!< pure mean field (requested explicitly)
+    measured,         //!< a table entry with this k and h/dx
+    mean_field_ratio, //!< mean field times the ratio measured at the default k (other k, h/dx)
+    mean_field        //!< pure mean field (requested explicitly)
 };
 
 //! The table entry for (dim, shape, k, h/dx), or nullptr. k and h/dx match within 1e-6.
@@ -250,10 +250,7 @@ class SurfaceTensionModel
     //!        measured table (or its ratio) is used
     SurfaceTensionModel( int dim, ForceShape shape, double spacing, double k = 0.0,
                          double support_factor = 2.0, bool use_mean_field = false )
-        : _dim( dim )
-        , _shape( shape )
-        , _spacing( spacing )
-        , _support_factor( support_factor )
+        : _dim( dim ), _shape( shape ), _spacing( spacing ), _support_factor( support_factor )
     {
         detail::require_dim( dim );
         detail::require_positive( spacing, "the particle spacing dx" );
@@ -296,7 +293,7 @@ class SurfaceTensionModel
     double spacing() const { return _spacing; }
     double k() const { return _k; }
     double support_factor() const { return _support_factor; }
-    double interaction_radius() const { return _H; } //!< H = k h
+    double interaction_radius() const { return _H; }  //!< H = k h
     double lambda() const { return _lambda; }         //!< sigma = lambda (cbar_aa + ...)
     double mean_field() const { return _mean_field; } //!< mean-field lambda at this H
     double ratio() const { return _ratio; }           //!< lambda / mean field
@@ -318,7 +315,8 @@ class SurfaceTensionModel
         return _lambda * rho_a * rho_a * c_aa;
     }
 
-    //! Interfacial tension between fluids a and b, Eq. (13): lambda (cbar_aa + cbar_bb - 2 cbar_ab).
+    //! Interfacial tension between fluids a and b, Eq. (13): lambda (cbar_aa + cbar_bb - 2
+    //! cbar_ab).
     double interfacial_tension( double c_aa, double rho_a, double c_bb, double rho_b,
                                 double c_ab ) const
     {
@@ -327,7 +325,8 @@ class SurfaceTensionModel
         detail::require_non_negative( c_ab, "c_ab" );
         detail::require_positive( rho_a, "rho_a" );
         detail::require_positive( rho_b, "rho_b" );
-        return _lambda * ( rho_a * rho_a * c_aa + rho_b * rho_b * c_bb - 2.0 * rho_a * rho_b * c_ab );
+        return _lambda *
+               ( rho_a * rho_a * c_aa + rho_b * rho_b * c_bb - 2.0 * rho_a * rho_b * c_ab );
     }
 
     //! c_ab for a target interfacial tension sigma_ab given c_aa, c_bb (Eq. 13 solved for
@@ -387,7 +386,8 @@ inline double coefficients_for_surface_tension( double sigma, double rest_densit
                                                 int dim, ForceShape shape, double k = 0.0,
                                                 double support_factor = 2.0 )
 {
-    return SurfaceTensionModel( dim, shape, dx, k, support_factor ).cohesion_for( sigma, rest_density );
+    return SurfaceTensionModel( dim, shape, dx, k, support_factor )
+        .cohesion_for( sigma, rest_density );
 }
 
 //! sigma of a fluid with cohesion c_aa against void.
