@@ -118,8 +118,7 @@ struct Dimension
 
 template <class T>
 class HydrostaticTank : public ::testing::Test
-{
-};
+{};
 using Dimensions = ::testing::Types<Dimension<2>, Dimension<3>>;
 TYPED_TEST_SUITE( HydrostaticTank, Dimensions );
 

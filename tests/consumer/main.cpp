@@ -12,9 +12,9 @@ int main( int argc, char* argv[] )
     using Vec = Solver::vec_type;
 
     pfsph::PcisphConfig<2, double> config;
-    config.spacing = 0.01;                 // dx [m]; support radius h = 2 dx
+    config.spacing = 0.01; // dx [m]; support radius h = 2 dx
     config.gravity = Vec{ { 0.0, -9.81 } };
-    config.viscosity = 1e-5;               // kinematic [m^2/s]
+    config.viscosity = 1e-5;                    // kinematic [m^2/s]
     config.domain_lo = Vec{ { -0.03, -0.03 } }; // the domain spans the walls: fluid that
     config.domain_hi = Vec{ { 0.43, 0.4 } };    // leaks through them is removed
     config.solid_volume = pfsph::SolidVolume::rest;

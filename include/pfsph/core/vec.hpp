@@ -154,6 +154,7 @@ KOKKOS_INLINE_FUNCTION Vec<Dim, Scalar> operator*( const Mat<Dim, Scalar>& m,
 }
 
 static_assert( std::is_trivially_copyable<Vec<3, float>>::value, "Vec must be trivially copyable" );
-static_assert( std::is_trivially_copyable<Mat<3, double>>::value, "Mat must be trivially copyable" );
+static_assert( std::is_trivially_copyable<Mat<3, double>>::value,
+               "Mat must be trivially copyable" );
 
 } // namespace pfsph

@@ -26,8 +26,8 @@ struct CubicSpline
 
     static CubicSpline with_support( Scalar support )
     {
-        const Scalar norm = Dim == 2 ? Scalar( 40 ) / ( Scalar( 7 ) * pi<Scalar> )
-                                     : Scalar( 8 ) / pi<Scalar>;
+        const Scalar norm =
+            Dim == 2 ? Scalar( 40 ) / (Scalar( 7 ) * pi<Scalar>) : Scalar( 8 ) / pi<Scalar>;
         Scalar hd = support;
         for ( int d = 1; d < Dim; ++d )
             hd *= support;

@@ -25,8 +25,8 @@ struct WendlandC2
 
     static WendlandC2 with_support( Scalar support )
     {
-        const Scalar norm = Dim == 2 ? Scalar( 7 ) / pi<Scalar>
-                                     : Scalar( 21 ) / ( Scalar( 2 ) * pi<Scalar> );
+        const Scalar norm =
+            Dim == 2 ? Scalar( 7 ) / pi<Scalar> : Scalar( 21 ) / ( Scalar( 2 ) * pi<Scalar> );
         Scalar hd = support;
         for ( int d = 1; d < Dim; ++d )
             hd *= support;

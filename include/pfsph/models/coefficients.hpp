@@ -21,8 +21,7 @@ class CoefficientMatrix
 
     //! All zero.
     explicit CoefficientMatrix( int phases )
-        : _phases( phases )
-        , _c( static_cast<std::size_t>( phases ) * phases, 0.0 )
+        : _phases( phases ), _c( static_cast<std::size_t>( phases ) * phases, 0.0 )
     {
         if ( phases <= 0 )
             throw std::invalid_argument( "pfsph::CoefficientMatrix: need at least one phase" );
@@ -30,8 +29,7 @@ class CoefficientMatrix
 
     //! From a row-major list of phases*phases values; throws on wrong size, asymmetry,
     //! negative or non-finite entries, naming the offending entry.
-    CoefficientMatrix( int phases, const std::vector<double>& values )
-        : CoefficientMatrix( phases )
+    CoefficientMatrix( int phases, const std::vector<double>& values ) : CoefficientMatrix( phases )
     {
         if ( values.size() != _c.size() )
         {
@@ -46,11 +44,13 @@ class CoefficientMatrix
                 const double v = values[static_cast<std::size_t>( a ) * phases + b];
                 const double w = values[static_cast<std::size_t>( b ) * phases + a];
                 if ( !std::isfinite( v ) || v < 0.0 )
-                    throw std::invalid_argument( entry_message( a, b, v, "must be finite and >= 0" ) );
+                    throw std::invalid_argument(
+                        entry_message( a, b, v, "must be finite and >= 0" ) );
                 if ( v != w )
                     throw std::invalid_argument( entry_message(
-                        a, b, v, "must equal c(" + std::to_string( b ) + "," + std::to_string( a ) +
-                                     ") = " + std::to_string( w ) + " (the matrix is symmetric)" ) );
+                        a, b, v,
+                        "must equal c(" + std::to_string( b ) + "," + std::to_string( a ) +
+                            ") = " + std::to_string( w ) + " (the matrix is symmetric)" ) );
             }
         _c = values;
     }

@@ -60,8 +60,7 @@ struct AkinciForce
         const Scalar q = r / H;
         const Scalar s = Scalar( 1 ) - q;
         const Scalar c = s * s * s * q * q * q;
-        const Scalar spline =
-            q > Scalar( 0.5 ) ? c : Scalar( 2 ) * c - Scalar( 1 ) / Scalar( 64 );
+        const Scalar spline = q > Scalar( 0.5 ) ? c : Scalar( 2 ) * c - Scalar( 1 ) / Scalar( 64 );
         return Scalar( -64 ) * spline;
     }
 };

@@ -22,8 +22,8 @@ struct GridGeometry
     vec_type region_lo; //!< particles outside [region_lo, region_hi] fall into the sentinel bin
     vec_type region_hi;
     Scalar inv_cell;
-    int n[Dim];         //!< cells per axis including the ghost layer on both sides
-    int cells;          //!< total number of cells (the sentinel bin has index `cells`)
+    int n[Dim]; //!< cells per axis including the ghost layer on both sides
+    int cells;  //!< total number of cells (the sentinel bin has index `cells`)
 
     //! A grid over `[region_lo, region_hi]` with cells of edge >= `cell`, padded by one cell.
     static GridGeometry make( const vec_type& rlo, const vec_type& rhi, Scalar cell )
@@ -48,8 +48,7 @@ struct GridGeometry
             if ( !( rhi[d] >= rlo[d] ) )
                 throw std::invalid_argument( "pfsph::GridGeometry: empty region" );
             g.lo[d] = rlo[d] - cell;
-            const long long inner =
-                static_cast<long long>( ( rhi[d] - rlo[d] ) * g.inv_cell ) + 1;
+            const long long inner = static_cast<long long>( ( rhi[d] - rlo[d] ) * g.inv_cell ) + 1;
             g.n[d] = static_cast<int>( inner + 2 );
             total *= g.n[d];
         }
@@ -144,11 +143,10 @@ class CellBinning
 
     CellBinning() = default;
     explicit CellBinning( const geometry_type& g )
-        : _geometry( g )
-        , _counts( "pfsph::CellBinning::counts", g.cells + 1 )
-        , _offsets( "pfsph::CellBinning::offsets", g.cells + 2 )
-    {
-    }
+        : _geometry( g ),
+          _counts( "pfsph::CellBinning::counts", g.cells + 1 ),
+          _offsets( "pfsph::CellBinning::offsets", g.cells + 2 )
+    {}
 
     const geometry_type& geometry() const { return _geometry; }
     const index_view& offsets() const { return _offsets; }

@@ -23,9 +23,9 @@ struct NeighbourRows
     using table_view = Kokkos::View<int**, layout, memory_space>;
     using count_view = Kokkos::View<int*, Kokkos::LayoutRight, memory_space>;
 
-    table_view table;  //!< table(i, k): k-th neighbour of i
-    count_view near;   //!< neighbours within h at table(i, 0 .. near-1)
-    count_view far;    //!< neighbours in [h, k h) at table(i, capacity-far .. capacity-1)
+    table_view table; //!< table(i, k): k-th neighbour of i
+    count_view near;  //!< neighbours within h at table(i, 0 .. near-1)
+    count_view far;   //!< neighbours in [h, k h) at table(i, capacity-far .. capacity-1)
     int capacity = 0;
 
     //! f(j) for every neighbour closer than h (at the positions of the last build).
@@ -52,9 +52,9 @@ struct NeighbourRows
     void allocate( int n, int cap )
     {
         capacity = cap;
-        table = table_view( Kokkos::view_alloc( Kokkos::WithoutInitializing,
-                                                "pfsph::NeighbourRows::table" ),
-                            n, cap );
+        table = table_view(
+            Kokkos::view_alloc( Kokkos::WithoutInitializing, "pfsph::NeighbourRows::table" ), n,
+            cap );
         near = count_view( "pfsph::NeighbourRows::near", n );
         far = count_view( "pfsph::NeighbourRows::far", n );
     }

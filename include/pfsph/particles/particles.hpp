@@ -23,13 +23,13 @@ struct FluidParticles
     using scalar_view = Kokkos::View<Scalar*, Kokkos::LayoutRight, MemorySpace>;
     using index_view = Kokkos::View<int*, Kokkos::LayoutRight, MemorySpace>;
 
-    int count = 0;            //!< active particles: [0, count)
-    vector_view x;            //!< position
-    vector_view v;            //!< velocity
-    vector_view a_pressure;   //!< pressure acceleration of the last correction iteration
-    scalar_view p;            //!< pressure
-    scalar_view density;      //!< relative density rho_i / rho0_i (1 at rest)
-    index_view phase;         //!< phase id (index into the phase table)
+    int count = 0;          //!< active particles: [0, count)
+    vector_view x;          //!< position
+    vector_view v;          //!< velocity
+    vector_view a_pressure; //!< pressure acceleration of the last correction iteration
+    scalar_view p;          //!< pressure
+    scalar_view density;    //!< relative density rho_i / rho0_i (1 at rest)
+    index_view phase;       //!< phase id (index into the phase table)
 
     FluidParticles() = default;
     explicit FluidParticles( int n, const std::string& label = "fluid" ) { allocate( n, label ); }
@@ -73,7 +73,8 @@ struct FluidParticles
 };
 
 //! Solid (boundary) particles: position, boundary volume V_b (Akinci et al. 2012) and phase.
-//! \see N. Akinci et al., "Versatile rigid-fluid coupling for incompressible SPH", ACM TOG 31 (2012).
+//! \see N. Akinci et al., "Versatile rigid-fluid coupling for incompressible SPH", ACM TOG 31
+//! (2012).
 template <int Dim, class Scalar, class MemorySpace>
 struct SolidParticles
 {

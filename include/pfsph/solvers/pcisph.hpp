@@ -90,8 +90,8 @@ class PcisphSolver
         kernel_type w;       //!< support h
         kernel_type w_large; //!< support k h (covariance weights)
         Scalar h;
-        Scalar H;            //!< k h
-        Scalar v0;           //!< rest volume of a particle
+        Scalar H;  //!< k h
+        Scalar v0; //!< rest volume of a particle
         vec_type gravity;
         Scalar viscosity;
         Scalar boundary_viscosity;
@@ -132,8 +132,8 @@ class PcisphSolver
                 const vec_type d = xi - xb( b );
                 const Scalar r = norm( d );
                 if ( r > Scalar( 0 ) )
-                    a += d * ( solid_coupling( pi, phase_b( b ) ) * vb( b ) *
-                               Force::shape( r, H ) / r );
+                    a += d * ( solid_coupling( pi, phase_b( b ) ) * vb( b ) * Force::shape( r, H ) /
+                               r );
             } );
             return a;
         }
@@ -161,9 +161,7 @@ class PcisphSolver
     PcisphSolver( const config_type& config, const std::vector<Phase>& phases,
                   const CoefficientMatrix& coefficients = CoefficientMatrix(),
                   const execution_space& space = execution_space() )
-        : _space( space )
-        , _config( config )
-        , _phases( phases )
+        : _space( space ), _config( config ), _phases( phases )
     {
         _config.validate();
         if ( phases.empty() )
@@ -175,10 +173,10 @@ class PcisphSolver
         const int np = static_cast<int>( phases.size() );
         CoefficientMatrix c = coefficients.phases() == 0 ? CoefficientMatrix( np ) : coefficients;
         if ( c.phases() != np )
-            throw std::invalid_argument(
-                "pfsph::PcisphSolver: coefficient matrix is " + std::to_string( c.phases() ) +
-                "x" + std::to_string( c.phases() ) + " but there are " + std::to_string( np ) +
-                " phases" );
+            throw std::invalid_argument( "pfsph::PcisphSolver: coefficient matrix is " +
+                                         std::to_string( c.phases() ) + "x" +
+                                         std::to_string( c.phases() ) + " but there are " +
+                                         std::to_string( np ) + " phases" );
         _coefficients = c;
 
         _h = _config.support();
@@ -267,8 +265,8 @@ class PcisphSolver
         // Fluid outside [domain_lo, domain_hi] is removed; solids may lie outside it.
         _grid = GridGeometry<Dim, Scalar>::make( lo, hi, _H, _config.domain_lo, _config.domain_hi );
         _fluid_bins = CellBinning<Dim, Scalar, execution_space>( _grid );
-        _solid_bins =
-            CellBinning<Dim, Scalar, execution_space>( GridGeometry<Dim, Scalar>::make( lo, hi, _H ) );
+        _solid_bins = CellBinning<Dim, Scalar, execution_space>(
+            GridGeometry<Dim, Scalar>::make( lo, hi, _H ) );
 
         _fluid = fluid_type( nf, "pfsph::fluid" );
         _fluid_buffer = fluid_type( nf, "pfsph::fluid_buffer" );
@@ -339,7 +337,10 @@ class PcisphSolver
         report.dt = double( dt );
 
         report.removed = timed( _times.neighbours, [&] { return update_neighbours(); } );
-        timed( _times.non_pressure, [&] { compute_non_pressure(); return 0; } );
+        timed( _times.non_pressure, [&] {
+            compute_non_pressure();
+            return 0;
+        } );
         // Every step solves for its pressure from zero. (Carrying the last step's pressure over,
         // "warm start", turns the correction into an integral controller on the density error:
         // measured here, it pumps energy into the fluid until it leaves the container.)
@@ -349,9 +350,13 @@ class PcisphSolver
         int iteration = 0;
         for ( ;; )
         {
-            timed( _times.predict, [&] { predict( dt ); return 0; } );
+            timed( _times.predict, [&] {
+                predict( dt );
+                return 0;
+            } );
             error = timed( _times.density, [&] { return correct_density( dt ); } );
-            const Scalar a_p = timed( _times.pressure, [&] { return compute_pressure_acceleration(); } );
+            const Scalar a_p =
+                timed( _times.pressure, [&] { return compute_pressure_acceleration(); } );
             ++iteration;
             // A strongly compressed state (a bad initial condition, an impact) asks for more
             // displacement in one step than the linearised correction can give: particles
@@ -368,7 +373,10 @@ class PcisphSolver
             if ( converged || iteration >= _config.max_iterations )
                 break;
         }
-        timed( _times.integrate, [&] { integrate( dt ); return 0; } );
+        timed( _times.integrate, [&] {
+            integrate( dt );
+            return 0;
+        } );
         _times.steps += 1;
         _times.iterations += iteration;
         report.iterations = iteration;
@@ -402,8 +410,8 @@ class PcisphSolver
         // measured yet, and a resting fluid accelerates at least as fast as it falls.
         const Scalar a_max = pfsph::max( _max_acceleration, norm( _config.gravity ) );
         if ( a_max > Scalar( 0 ) )
-            dt = pfsph::min( dt, Scalar( 0.5 ) * _config.cfl *
-                                     kmath::sqrt( _config.spacing / a_max ) );
+            dt = pfsph::min( dt,
+                             Scalar( 0.5 ) * _config.cfl * kmath::sqrt( _config.spacing / a_max ) );
         const Scalar nu = pfsph::max( _config.viscosity, _config.boundary_viscosity );
         if ( nu > Scalar( 0 ) )
             dt = pfsph::min( dt, Scalar( 0.125 ) * _h * _h / nu );
@@ -487,7 +495,8 @@ class PcisphSolver
                         a += g * ( visc_b * c.vb( b ) * dot( vi, d ) / ( r * r + eps ) );
                 } );
                 c.a_other( i ) = a;
-                c.diagonal( i ) = ( dot( gf, gf ) + kk ) * inv_gamma / c.rest_density( c.phase( i ) );
+                c.diagonal( i ) =
+                    ( dot( gf, gf ) + kk ) * inv_gamma / c.rest_density( c.phase( i ) );
                 if ( Force::enabled )
                 {
                     vec_type f = c.interaction( i, xi, c.x );
@@ -687,9 +696,9 @@ class PcisphSolver
     const kernel_type& kernel() const { return _w; }
     double time() const { return _time; }
     int removed_total() const { return _removed_total; }
-    Scalar support() const { return _h; }           //!< h
+    Scalar support() const { return _h; }            //!< h
     Scalar interaction_radius() const { return _H; } //!< k h (h when no interaction)
-    Scalar rest_volume() const { return _v0; }      //!< V0
+    Scalar rest_volume() const { return _v0; }       //!< V0
     //! max_k L(k)/K of the pressure update on the lattice, and the relaxation omega it implies
     double pressure_update_spectrum() const { return _jacobi_spectrum; }
     Scalar pressure_relaxation() const { return _relaxation; }

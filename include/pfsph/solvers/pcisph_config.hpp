@@ -52,22 +52,22 @@ struct PcisphConfig
 {
     using vec_type = Vec<Dim, Scalar>;
 
-    Scalar spacing = Scalar( 0.01 );      //!< dx: initial lattice spacing, m
-    Scalar support_factor = Scalar( 2 );  //!< h = support_factor * dx (h: support radius)
-    vec_type gravity = vec_type::zero();  //!< m/s^2
-    Scalar viscosity = Scalar( 0 );       //!< kinematic viscosity nu (Morris et al. 1997), m^2/s
+    Scalar spacing = Scalar( 0.01 );         //!< dx: initial lattice spacing, m
+    Scalar support_factor = Scalar( 2 );     //!< h = support_factor * dx (h: support radius)
+    vec_type gravity = vec_type::zero();     //!< m/s^2
+    Scalar viscosity = Scalar( 0 );          //!< kinematic viscosity nu (Morris et al. 1997), m^2/s
     Scalar boundary_viscosity = Scalar( 0 ); //!< nu against solids (0: free slip)
     SolidVolume solid_volume = SolidVolume::akinci;
     Scalar density_tolerance = Scalar( 0.01 ); //!< mean relative compression to stop at
     int min_iterations = 2;
     int max_iterations = 50;
-    Scalar cfl = Scalar( 0.4 );           //!< dt <= cfl * dx / max|v|
+    Scalar cfl = Scalar( 0.4 ); //!< dt <= cfl * dx / max|v|
     Scalar dt_max = Scalar( 1e-3 );
     Scalar dt_min = Scalar( 1e-7 );
     Scalar interaction_radius_factor = Scalar( default_interaction_radius_factor<Dim>() ); //!< k
     InteractionEvaluation evaluation = InteractionEvaluation::per_iteration;
-    Scalar filter_eta = Scalar( 0.2 );    //!< eta of Eq. (11)
-    Scalar filter_s_min = Scalar( 0.5 );  //!< s_min of Eq. (9), relative to the largest eigenvalue
+    Scalar filter_eta = Scalar( 0.2 );     //!< eta of Eq. (11)
+    Scalar filter_s_min = Scalar( 0.5 );   //!< s_min of Eq. (9), relative to the largest eigenvalue
     vec_type domain_lo = vec_type::zero(); //!< fluid leaving [domain_lo, domain_hi] is removed
     vec_type domain_hi = vec_type::zero();
 
@@ -105,8 +105,8 @@ struct PcisphConfig
         {
             if ( !std::isfinite( double( gravity[d] ) ) )
                 fail( "gravity must be finite" );
-            if ( !std::isfinite( double( domain_lo[d] ) ) || !std::isfinite( double( domain_hi[d] ) ) ||
-                 !( domain_hi[d] > domain_lo[d] ) )
+            if ( !std::isfinite( double( domain_lo[d] ) ) ||
+                 !std::isfinite( double( domain_hi[d] ) ) || !( domain_hi[d] > domain_lo[d] ) )
                 fail( "domain_hi must exceed domain_lo on every axis" );
         }
     }
@@ -121,16 +121,16 @@ struct StepReport
         blown_up //!< non-finite state or a speed that not even dt_min can resolve
     };
     Status status = Status::ok;
-    std::string reason;            //!< why the step blew up (empty when ok)
-    double dt = 0;                 //!< time step taken
-    bool dt_limited = false;       //!< the requested dt was reduced to the stability limit
-    int iterations = 0;            //!< PCISPH correction iterations
-    double density_error = 0;      //!< mean relative compression after the last iteration
-    bool converged = false;        //!< density_error <= tolerance within max_iterations
+    std::string reason;                //!< why the step blew up (empty when ok)
+    double dt = 0;                     //!< time step taken
+    bool dt_limited = false;           //!< the requested dt was reduced to the stability limit
+    int iterations = 0;                //!< PCISPH correction iterations
+    double density_error = 0;          //!< mean relative compression after the last iteration
+    bool converged = false;            //!< density_error <= tolerance within max_iterations
     bool displacement_limited = false; //!< the correction stopped at its displacement limit
-    int removed = 0;               //!< fluid particles that left the domain this step
-    double max_speed = 0;          //!< after the step
-    double max_acceleration = 0;   //!< of the step
+    int removed = 0;                   //!< fluid particles that left the domain this step
+    double max_speed = 0;              //!< after the step
+    double max_acceleration = 0;       //!< of the step
 };
 
 } // namespace pfsph
