@@ -79,6 +79,7 @@ class PcisphSolver
     using rows_type = NeighbourRows<execution_space>;
     using vector_view = typename fluid_type::vector_view;
     using scalar_view = typename fluid_type::scalar_view;
+    using loop_view = Kokkos::View<Scalar* [2], Kokkos::LayoutRight, memory_space>;
     using index_view = typename fluid_type::index_view;
     using matrix_view = Kokkos::View<mat_type*, Kokkos::LayoutRight, memory_space>;
     using table_view = Kokkos::View<Scalar**, Kokkos::LayoutRight, memory_space>;
@@ -419,19 +420,42 @@ class PcisphSolver
             predict( dt );
             return 0;
         } );
+        // A strongly compressed state (a bad initial condition, an impact) asks for more
+        // displacement in one step than the linearised correction can give: particles would
+        // cross (measured: a 2D block at 0.95 dx reached 2e4 m/s). The correction stops once
+        // pressure moves a particle by more than cfl dx / 4 in this step (|a_p| dt^2 above
+        // it); the rest of the compression is relieved in the following steps.
+        const Scalar push_limit = Scalar( 0.25 ) * _config.cfl * _config.spacing / ( dt * dt );
+        const Scalar push_limit2 = push_limit * push_limit;
+        // Each iteration's two reductions (compression sum, largest |a_p|^2) land in slots of
+        // a small device array, and the host reads them once the minimum number of iterations
+        // has run, then once per further iteration: one synchronisation for the first
+        // min_iterations instead of two per iteration. Until it reads, an iteration after a
+        // displacement-limited one sees the limit in the slots and does nothing on the device.
+        reserve_loop_slots();
+        int read = 0;
         for ( ;; )
         {
-            error = timed( _times.density, [&] { return correct_density( dt ); } );
+            timed( _times.density, [&] {
+                launch_correct_density( dt, iteration, push_limit2 );
+                return 0;
+            } );
             // The pressure pass also predicts the positions of the next iteration.
-            const Scalar a_p =
-                timed( _times.pressure, [&] { return compute_pressure_acceleration( dt ); } );
+            timed( _times.pressure, [&] {
+                launch_pressure_acceleration( dt, iteration, push_limit2 );
+                return 0;
+            } );
             ++iteration;
-            // A strongly compressed state (a bad initial condition, an impact) asks for more
-            // displacement in one step than the linearised correction can give: particles
-            // would cross (measured: a 2D block at 0.95 dx reached 2e4 m/s). The correction
-            // stops once pressure moves a particle by more than cfl dx / 4 in this step; the
-            // rest of the compression is relieved in the following steps.
-            if ( a_p * dt * dt > Scalar( 0.25 ) * _config.cfl * _config.spacing )
+            if ( iteration < _config.min_iterations && iteration < _config.max_iterations )
+                continue;
+            Kokkos::deep_copy( _loop_host, _loop );
+            bool limited = false;
+            for ( ; read < iteration && !limited; ++read )
+                limited = _loop_host( read, 1 ) > push_limit2;
+            iteration = read;
+            error = _fluid.count > 0 ? _loop_host( iteration - 1, 0 ) / Scalar( _fluid.count )
+                                     : Scalar( 0 );
+            if ( limited )
             {
                 report.displacement_limited = true;
                 break;
@@ -646,18 +670,31 @@ class PcisphSolver
     //! evaluated per iteration. Returns the mean relative compression.
     Scalar correct_density( Scalar dt )
     {
+        reserve_loop_slots();
+        launch_correct_density( dt, 0, Scalar( 0 ) );
+        Kokkos::deep_copy( _loop_host, _loop );
+        return _fluid.count > 0 ? _loop_host( 0, 0 ) / Scalar( _fluid.count ) : Scalar( 0 );
+    }
+
+    //! correct_density() of correction iteration `slot`, without waiting: the compression sum
+    //! goes to slot (slot, 0) of the loop array; nothing is done when an earlier slot's
+    //! largest |a_p|^2 exceeds `push_limit2` (> 0).
+    void launch_correct_density( Scalar dt, const int slot, const Scalar push_limit2 )
+    {
         const Context c = context();
         const Scalar self = c.v0 * c.w.value( Scalar( 0 ) );
         const Scalar gain = _relaxation / ( dt * dt );
         const bool per_iteration =
             Force::enabled && _config.evaluation == InteractionEvaluation::per_iteration;
-        Scalar sum = Scalar( 0 );
+        const loop_view loop = _loop;
         if ( c.extrapolate )
             Kokkos::deep_copy( _space, _pb_sum, Scalar( 0 ) );
         Kokkos::parallel_reduce(
             "pfsph::PcisphSolver::correct_density",
             Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
             KOKKOS_LAMBDA( const int i, Scalar& err_sum ) {
+                if ( loop_limited( loop, slot, push_limit2 ) )
+                    return;
                 const vec_type xi = c.x_pred( i );
                 Scalar theta = self;
                 if ( per_iteration )
@@ -697,8 +734,7 @@ class PcisphSolver
                 }
                 err_sum += err > Scalar( 0 ) ? err : Scalar( 0 );
             },
-            Kokkos::Sum<Scalar>( sum ) );
-        return _fluid.count > 0 ? sum / Scalar( _fluid.count ) : Scalar( 0 );
+            Kokkos::Sum<Scalar, memory_space>( loop_slot( slot, 0 ) ) );
     }
 
     //! Pressure acceleration (Eq. 4 in number-density form, Akinci boundary term) with kernel
@@ -708,15 +744,28 @@ class PcisphSolver
     //! Returns the largest pressure acceleration.
     Scalar compute_pressure_acceleration( Scalar predict_dt = Scalar( 0 ) )
     {
+        reserve_loop_slots();
+        launch_pressure_acceleration( predict_dt, 0, Scalar( 0 ) );
+        Kokkos::deep_copy( _loop_host, _loop );
+        return _fluid.count > 0 ? kmath::sqrt( _loop_host( 0, 1 ) ) : Scalar( 0 );
+    }
+
+    //! compute_pressure_acceleration() of correction iteration `slot`, without waiting: the
+    //! largest |a_p|^2 goes to slot (slot, 1); nothing is done when an earlier slot's exceeds
+    //! `push_limit2` (> 0).
+    void launch_pressure_acceleration( Scalar predict_dt, const int slot, const Scalar push_limit2 )
+    {
         const Context c = context();
-        Scalar largest = Scalar( 0 );
         const Scalar dt = predict_dt;
         const Scalar inv_gamma = Scalar( 1 ) / _gradient_normalisation;
         const bool local_gamma = _config.local_gradient_normalisation;
+        const loop_view loop = _loop;
         Kokkos::parallel_reduce(
             "pfsph::PcisphSolver::compute_pressure_acceleration",
             Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
             KOKKOS_LAMBDA( const int i, Scalar& most ) {
+                if ( loop_limited( loop, slot, push_limit2 ) )
+                    return;
                 const vec_type xi = c.x( i );
                 const Scalar rho0 = c.rest_density( c.phase( i ) );
                 const Scalar ti = c.density( i );
@@ -756,8 +805,18 @@ class PcisphSolver
                     c.x_pred( i ) =
                         xi + ( c.v( i ) + ( c.a_other( i ) + a + c.a_int( i ) ) * dt ) * dt;
             },
-            Kokkos::Max<Scalar>( largest ) );
-        return _fluid.count > 0 ? kmath::sqrt( largest ) : Scalar( 0 );
+            Kokkos::Max<Scalar, memory_space>( loop_slot( slot, 1 ) ) );
+    }
+
+    //! True when an iteration before `slot` stopped the correction (its largest |a_p|^2 in
+    //! `loop` above `push_limit2`; a Max over no particle leaves the lowest value there).
+    KOKKOS_INLINE_FUNCTION static bool loop_limited( const loop_view& loop, const int slot,
+                                                     const Scalar push_limit2 )
+    {
+        for ( int s = 0; s < slot; ++s )
+            if ( loop( s, 1 ) > push_limit2 )
+                return true;
+        return false;
     }
 
     //! Semi-implicit Euler: v += dt a, x += dt v; measures max speed and acceleration.
@@ -920,6 +979,22 @@ class PcisphSolver
     }
 
   private:
+    //! The loop array holds a slot per allowed iteration (at least one).
+    void reserve_loop_slots()
+    {
+        const int slots = _config.max_iterations > 1 ? _config.max_iterations : 1;
+        if ( int( _loop.extent( 0 ) ) >= slots )
+            return;
+        _loop = loop_view( "pfsph::PcisphSolver::loop", slots );
+        _loop_host = Kokkos::create_mirror_view( _loop );
+    }
+
+    //! Slot (s, k) of the loop array as the rank-0 result of a reduction.
+    Kokkos::View<Scalar, memory_space> loop_slot( const int s, const int k ) const
+    {
+        return Kokkos::View<Scalar, memory_space>( _loop.data() + 2 * s + k );
+    }
+
     template <class F>
     auto timed( double& slot, F&& f )
     {
@@ -1069,6 +1144,9 @@ class PcisphSolver
     scalar_view _pb_sum, _pb_weight, _pb_head; //!< BoundaryPressure::extrapolated
     scalar_view _inv_gamma_i;                  //!< local_gradient_normalisation
     table_view _fluid_coupling, _solid_coupling;
+    //! Per correction iteration: compression sum (0) and largest |a_p|^2 (1), see step().
+    loop_view _loop;
+    typename loop_view::HostMirror _loop_host;
     double _time = 0;
     Scalar _max_speed = 0, _max_acceleration = 0;
     bool _state_finite = true;
