@@ -37,15 +37,19 @@ struct NeighbourRows
             f( table( i, k ) );
     }
 
-    //! f(j) for every neighbour closer than the large radius.
+    //! f(j) for every neighbour closer than the large radius. Both parts are walked from
+    //! their own end of the row (near from column 0 up, far from the last column down), so
+    //! the m-th step of every particle reads the same column: one coalesced access per warp
+    //! on GPUs whatever the particles' row lengths.
     template <class F>
     KOKKOS_INLINE_FUNCTION void for_all( const int i, F&& f ) const
     {
         const int n = near( i );
         for ( int k = 0; k < n; ++k )
             f( table( i, k ) );
-        const int cap = static_cast<int>( table.extent( 1 ) );
-        for ( int k = cap - far( i ); k < cap; ++k )
+        const int last = static_cast<int>( table.extent( 1 ) ) - 1;
+        const int stop = last - far( i );
+        for ( int k = last; k > stop; --k )
             f( table( i, k ) );
     }
 
