@@ -37,6 +37,8 @@ struct LaplaceParameters
     double jitter = 0;      //!< random initial displacement, in dx
     bool hexagonal = false; //!< 2D: start from a hexagonal disc instead of a square
     double support = 2.0;   //!< h / dx
+    double shifting = 0.0;  //!< PcisphConfig::particle_shifting (D)
+    bool shifting_velocity = false;
 };
 
 struct DropRun
@@ -93,6 +95,8 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     cfg.dt_max = Scalar( 1e-2 * std::sqrt( par.rho * R * R * R / par.sigma ) );
     cfg.evaluation = par.once_per_step ? pfsph::InteractionEvaluation::once_per_step
                                        : pfsph::InteractionEvaluation::per_iteration;
+    cfg.particle_shifting = Scalar( par.shifting );
+    cfg.shifting_velocity_correction = par.shifting_velocity;
     for ( int d = 0; d < Dim; ++d )
     {
         cfg.domain_lo[d] = Scalar( -3 * R );
@@ -253,12 +257,13 @@ LaplaceSummary laplace_study( const std::vector<double>& radii_over_H0, int leve
     const double H0 = model0.interaction_radius();
     std::printf( "# %dD Laplace, force %s, kernel %s, k = %.4f, h = %g dx, H/dx = %.4f, %s, %s, "
                  "sigma = %g, rho = %g, Oh = %g, %g t_c (average over the last %.0f%%), "
-                 "tolerance %g, lambda: %s (ratio %.4f)\n",
+                 "tolerance %g, lambda: %s (ratio %.4f), shifting D = %g%s\n",
                  Dim, Force::name, Kernel<Dim, double>::name, model0.k(), par.support, H0 / par.dx0,
                  sizeof( Scalar ) == 4 ? "float" : "double",
                  par.once_per_step ? "once_per_step" : "per_iteration", par.sigma, par.rho,
                  par.ohnesorge, par.duration, 100 * ( 1 - par.average_from ), par.tolerance,
-                 par.mean_field ? "mean field" : "measured table", model0.ratio() );
+                 par.mean_field ? "mean field" : "measured table", model0.ratio(), par.shifting,
+                 par.shifting_velocity ? " with velocity correction" : "" );
     std::map<long long, DropRun> cache;
     auto run = [&]( double r_over_H ) -> const DropRun& {
         const long long key = std::llround( r_over_H * 1000 );
@@ -388,6 +393,8 @@ int laplace_main( int argc, char** argv, const std::vector<double>& radii, int l
     par.trace = static_cast<int>( o.number( "--trace", 0 ) );
     par.jitter = o.number( "--jitter", 0.0 );
     par.support = o.number( "--support", 2.0 );
+    par.shifting = o.number( "--shift", 0.0 );
+    par.shifting_velocity = o.has( "--shift-v" );
     if ( Dim == 2 )
         par.hexagonal = o.has( "--hexagonal" );
     const int levels = static_cast<int>( o.number( "--levels", levels_default ) );

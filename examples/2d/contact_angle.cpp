@@ -10,7 +10,9 @@
 //! Cosine force, default k, h = 2 dx, double precision, free slip at the wall.
 //!
 //! Usage: contact_angle [--angles 30,60,90,120,150] [--n 20,30] [--tc 12] [--oh 0.1] [--once]
-//!                      [--kernel cubic|wendland] [--anneal 0]
+//!                      [--kernel cubic|wendland] [--anneal 0] [--shift D] [--shift-v]
+//! --shift D: particle shifting (PcisphConfig::particle_shifting), --shift-v with its velocity
+//! correction.
 
 #include "../surface_tension_common.hpp"
 
@@ -146,6 +148,8 @@ Result run( double theta_target, int n, const st::Options& o )
     cfg.dt_max = 1e-2 * tc; // the solver bounds dt by the pair forces and the viscosity
     if ( o.has( "--once" ) )
         cfg.evaluation = pfsph::InteractionEvaluation::once_per_step;
+    cfg.particle_shifting = o.number( "--shift", 0.0 );
+    cfg.shifting_velocity_correction = o.has( "--shift-v" );
     // the widest cap: 30 degrees spreads the area n^2 dx^2 over a half-width of 1.66 n dx
     const double half = 2.2 * n * dx + 4 * dx;
     cfg.domain_lo = V{ { -half - 4 * dx, -4 * dx } };
@@ -252,10 +256,12 @@ int main( int argc, char** argv )
         "# 2D contact angle, cosine force, kernel %s, default k = %.4f, h = 2 dx, double, %s; "
         "wall: "
         "3 layers on the fluid lattice, SolidVolume::rest, free slip; no gravity; Oh = %g, "
-        "%g t_c of the free drop, theta averaged over the last third; anneal %g u_c\n",
+        "%g t_c of the free drop, theta averaged over the last third; anneal %g u_c; shifting "
+        "D = %g%s\n",
         o.text( "--kernel", "cubic" ).c_str(), pfsph::default_interaction_radius_factor<2>(),
         o.has( "--once" ) ? "once_per_step" : "per_iteration", o.number( "--oh", 0.1 ),
-        o.number( "--tc", 12.0 ), o.number( "--anneal", 0.0 ) );
+        o.number( "--tc", 12.0 ), o.number( "--anneal", 0.0 ), o.number( "--shift", 0.0 ),
+        o.has( "--shift-v" ) ? " with velocity correction" : "" );
     std::printf(
         "# target  n(drop n x n)  R0/dx  c_wa/c_aa  theta[deg]  sd[deg]  error[deg]  "
         "height/dx  halfwidth/dx  umax/uc  steps  wall[s]  theta_fit[deg]  fit_error[deg]\n" );

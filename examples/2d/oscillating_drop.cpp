@@ -12,6 +12,9 @@
 //! Usage: oscillating_drop [--radii 5,7.07,10] [--eps 0.05] [--oh 0.01] [--periods 3]
 //!                         [--sigma-eff 1.0] [--once] [--force cosine|akinci]
 //!                         [--support 2] [--kernel cubic|wendland] [--trace]
+//!                         [--shift D] [--shift-v]
+//! --shift D turns on particle shifting (PcisphConfig::particle_shifting) in both phases,
+//! --shift-v its velocity correction.
 //! --support sets h / dx (the lambda of h / dx != 2 is the mean field times the h = 2 dx ratio).
 
 #include "../surface_tension_common.hpp"
@@ -64,6 +67,8 @@ Result run( double r_over_H, const st::Options& o )
         cfg.dt_max = 1e-2 * tc;
         if ( o.has( "--once" ) )
             cfg.evaluation = pfsph::InteractionEvaluation::once_per_step;
+        cfg.particle_shifting = o.number( "--shift", 0.0 );
+        cfg.shifting_velocity_correction = o.has( "--shift-v" );
         cfg.domain_lo = V{ { -3 * R, -3 * R } };
         cfg.domain_hi = V{ { 3 * R, 3 * R } };
         return cfg;
@@ -180,10 +185,11 @@ int main( int argc, char** argv )
     std::printf(
         "# 2D oscillating drop n = 2, force %s, kernel %s, default k, h = %g dx, double, %s, "
         "eps = %g, Oh = %g, sigma = 0.07, rho = 1000; sigma_eff / sigma = %g for the second "
-        "analytic period\n",
+        "analytic period; shifting D = %g%s\n",
         force.c_str(), o.text( "--kernel", "cubic" ).c_str(), o.number( "--support", 2.0 ),
         o.has( "--once" ) ? "once_per_step" : "per_iteration", o.number( "--eps", 0.05 ),
-        o.number( "--oh", 0.01 ), ratio );
+        o.number( "--oh", 0.01 ), ratio, o.number( "--shift", 0.0 ),
+        o.has( "--shift-v" ) ? " with velocity correction" : "" );
     std::printf(
         "#  R/H   R/dx      N  T_ke/T_sigma  err[%%]  T_ke/T_eff  err[%%]  T_shape/T_sigma  "
         "KE_peaks  D_last/D_first  steps  wall[s]\n" );

@@ -16,6 +16,7 @@
 #include <pfsph/models/anisotropic_filter.hpp>
 #include <pfsph/models/coefficients.hpp>
 #include <pfsph/models/interaction_force.hpp>
+#include <pfsph/models/particle_shifting.hpp>
 #include <pfsph/neighbours/neighbour_list.hpp>
 #include <pfsph/particles/particles.hpp>
 #include <pfsph/solvers/pcisph_config.hpp>
@@ -348,6 +349,8 @@ class PcisphSolver
         _a_other = vector_view( "pfsph::PcisphSolver::a_other", nf );
         _a_int = vector_view( "pfsph::PcisphSolver::a_int", nf );
         _diagonal = scalar_view( "pfsph::PcisphSolver::diagonal", nf );
+        if ( _config.particle_shifting > Scalar( 0 ) )
+            _v_shift = vector_view( "pfsph::PcisphSolver::v_shift", nf );
         if ( _config.local_gradient_normalisation )
             _inv_gamma_i = scalar_view( "pfsph::PcisphSolver::inv_gamma_i", nf );
         if ( Filter::enabled )
@@ -443,6 +446,8 @@ class PcisphSolver
         }
         timed( _times.integrate, [&] {
             integrate( dt );
+            if ( _config.particle_shifting > Scalar( 0 ) )
+                shift();
             return 0;
         } );
         _times.steps += 1;
@@ -776,6 +781,23 @@ class PcisphSolver
         measure_motion();
     }
 
+    //! Particle shifting (PcisphConfig::particle_shifting > 0) at the positions after
+    //! integrate(), on the rows of this step's neighbour build; x_pred (free until the next
+    //! step) holds the shifted positions, _v_shift the velocities. Surface test of
+    //! surface_detection.hpp (beta 0.25 in 2D, 0.2 in 3D).
+    void shift()
+    {
+        ParticleShifting<Scalar> s;
+        s.coefficient = _config.particle_shifting;
+        s.max_shift = Scalar( 0.1 ) * _config.spacing;
+        s.surface_threshold = Dim == 2 ? Scalar( 0.25 ) : Scalar( 0.2 );
+        s.velocity_correction = _config.shifting_velocity_correction;
+        shift_particles<Dim>( _space, _fluid.x, _fluid.v, _fluid.count, _fluid_rows, _solid.x,
+                              _solid.volume, _solid_rows, _w, _v0, _h, s, _x_pred, _v_shift );
+        if ( s.velocity_correction )
+            measure_motion();
+    }
+
     //! Max speed, max total acceleration and finiteness of the state.
     void measure_motion()
     {
@@ -1063,6 +1085,7 @@ class PcisphSolver
     solid_type _solid;
     rows_type _fluid_rows, _solid_rows;
     vector_view _x_pred, _a_other, _a_int;
+    vector_view _v_shift; //!< particle shifting scratch (empty when off)
     scalar_view _diagonal;
     matrix_view _filter;
     scalar_view _rest_density;

@@ -88,6 +88,12 @@ struct PcisphConfig
     //! Neighbour-grid cells per search radius (1: cells of k h, 27 cells in 3D; 2: cells of
     //! k h / 2, 125 cells but 42% fewer candidate pairs; 3). Changes speed, never results.
     int grid_reach = 2;
+    //! D of the particle shifting after every step (models/particle_shifting.hpp, Lind et al.
+    //! 2012): delta r = -D h^2 grad C, tangential at a free surface, capped at 0.1 dx; 0: off
+    //! (no pass, no memory)
+    Scalar particle_shifting = Scalar( 0 );
+    //! With shifting: carry the velocity to the shifted position (v += grad v . delta r)
+    bool shifting_velocity_correction = false;
 
     Scalar support() const { return support_factor * spacing; }
 
@@ -119,6 +125,9 @@ struct PcisphConfig
             fail( "filter_eta must be in [0, 1]" );
         if ( !( filter_s_min > Scalar( 0 ) && filter_s_min <= Scalar( 1 ) ) )
             fail( "filter_s_min must be in (0, 1]" );
+        if ( !std::isfinite( double( particle_shifting ) ) ||
+             !( particle_shifting >= Scalar( 0 ) && particle_shifting <= Scalar( 1 ) ) )
+            fail( "particle_shifting must be in [0, 1]" );
         if ( grid_reach < 1 || grid_reach > 3 )
             fail( "grid_reach must be 1, 2 or 3" );
         for ( int d = 0; d < Dim; ++d )
