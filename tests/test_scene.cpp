@@ -476,6 +476,22 @@ TEST_P( SceneTest, SolverWallPressure )
     expect_error( scene, "solver.local_gradient_normalisation", "expected true or false" );
 }
 
+TEST_P( SceneTest, SolverParticleShifting )
+{
+    json scene = base_scene( dim() );
+    const pfsph::SceneSpec plain = pfsph::parse_scene( scene, source );
+    EXPECT_EQ( plain.solver.particle_shifting, 0.0 );
+    EXPECT_FALSE( plain.solver.shifting_velocity_correction );
+    scene["solver"] = { { "particle_shifting", 0.05 }, { "shifting_velocity_correction", true } };
+    const pfsph::SceneSpec set = pfsph::parse_scene( scene, source );
+    EXPECT_EQ( set.solver.particle_shifting, 0.05 );
+    EXPECT_TRUE( set.solver.shifting_velocity_correction );
+    scene["solver"] = { { "particle_shifting", -0.1 } };
+    expect_error( scene, "solver.particle_shifting", "" );
+    scene["solver"] = { { "particle_shifting", 2.0 } };
+    expect_error( scene, "solver.particle_shifting", "" );
+}
+
 TEST_P( SceneTest, RemovedWarmStartIsAnError )
 {
     json scene = base_scene( dim() );

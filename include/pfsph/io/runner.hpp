@@ -188,6 +188,8 @@ PcisphConfig<Dim, Scalar> pcisph_config( const SceneSpec& spec )
                                    ? BoundaryPressure::extrapolated
                                    : BoundaryPressure::akinci;
     config.local_gradient_normalisation = spec.solver.local_gradient_normalisation;
+    config.particle_shifting = Scalar( spec.solver.particle_shifting );
+    config.shifting_velocity_correction = spec.solver.shifting_velocity_correction;
     config.density_tolerance = Scalar( spec.solver.density_tolerance );
     config.min_iterations = spec.solver.min_iterations;
     config.max_iterations = spec.solver.max_iterations;

@@ -7,11 +7,13 @@
 //! concentration, so the packing rearranges towards uniform spacing without a force. D is
 //! dimensionless (per step; h is the support radius). At a free surface (the particle's
 //! Barecasco test of surface_detection.hpp: |sum_j x_ij / r_ij| >= beta N_i over its
-//! neighbours within h, solids covering) the normal component along n = sum_j x_ij / r_ij is
-//! removed, so surface particles slide along the surface and the surface does not move
-//! outwards. A shift is capped at `max_shift` (0.1 dx in the solver). Optionally the velocity
-//! is carried to the new position by a first-order Taylor expansion,
-//! v_i += (grad v)_i delta r_i, grad v_i = sum_j V_j (v_j - v_i) (x) grad W_ij (fluid only).
+//! neighbours within h, solids covering) the normal component along n = sum_j W_ij x_ij / r_ij
+//! is removed (weighted by W, which vanishes at h, so that a neighbour at r = h that rounding
+//! puts in or out of the row does not tilt the normal), so surface particles slide along the
+//! surface and the surface does not move outwards. A shift is capped at `max_shift` (0.1 dx in the
+//! solver). Optionally the velocity is carried to the new position by a first-order Taylor
+//! expansion, v_i += (grad v)_i delta r_i, grad v_i = sum_j V_j (v_j - v_i) (x) grad W_ij (fluid
+//! only).
 //!
 //! Number and mass are conserved trivially; without the velocity correction so is the
 //! momentum (positions move, velocities do not). On a lattice with a flat free surface at rest
@@ -71,6 +73,7 @@ void shift_particles( const ExecutionSpace& space, const Vectors& x, const Vecto
             const vec_type vi = v( i );
             vec_type grad_c = vec_type::zero();
             vec_type outward = vec_type::zero(); // sum_j x_ij / r_ij (Barecasco)
+            vec_type normal = vec_type::zero();  // sum_j W_ij x_ij / r_ij (smooth at r = h)
             mat_type grad_v = mat_type::zero();
             int count = 0;
             frows.for_near( i, [&]( const int j ) {
@@ -81,6 +84,7 @@ void shift_particles( const ExecutionSpace& space, const Vectors& x, const Vecto
                 const vec_type g = w.gradient( d, r );
                 grad_c += g * v0;
                 outward += d * ( Scalar( 1 ) / r );
+                normal += d * ( w.value( r ) / r );
                 ++count;
                 if ( correct_v )
                     grad_v.add_outer( v( j ) - vi, g, v0 );
@@ -92,16 +96,23 @@ void shift_particles( const ExecutionSpace& space, const Vectors& x, const Vecto
                     return;
                 grad_c += w.gradient( d, r ) * vb( b );
                 outward += d * ( Scalar( 1 ) / r );
+                normal += d * ( w.value( r ) / r );
                 ++count;
             } );
             vec_type shift = grad_c * ( -scale );
             const Scalar out_len = norm( outward );
             if ( count == 0 )
                 shift = vec_type::zero();
-            else if ( out_len >= beta * static_cast<Scalar>( count ) && out_len > Scalar( 0 ) )
+            else if ( out_len >= beta * static_cast<Scalar>( count ) )
             {
-                const vec_type nrm = outward * ( Scalar( 1 ) / out_len );
-                shift -= nrm * dot( shift, nrm );
+                const Scalar n_len = norm( normal );
+                if ( n_len > Scalar( 0 ) )
+                {
+                    const vec_type nrm = normal * ( Scalar( 1 ) / n_len );
+                    shift -= nrm * dot( shift, nrm );
+                }
+                else
+                    shift = vec_type::zero();
             }
             const Scalar len = norm( shift );
             if ( len > cap )

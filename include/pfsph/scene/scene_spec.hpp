@@ -75,6 +75,10 @@ struct SolverSpec
     std::string boundary_pressure = "akinci";
     //! Per-particle gradient normalisation gamma_i instead of the lattice constant.
     bool local_gradient_normalisation = false;
+    //! D of the particle shifting after each step, in [0, 1] (0: off; PcisphConfig, see
+    //! models/particle_shifting.hpp and docs/PAIRWISE_FORCE.md 6c)
+    double particle_shifting = 0.0;
+    bool shifting_velocity_correction = false; //!< with shifting: v += grad v . delta r
 };
 
 //! Viscosity model.
