@@ -7,10 +7,12 @@
 //! concentration, so the packing rearranges towards uniform spacing without a force. D is
 //! dimensionless (per step; h is the support radius). At a free surface (the particle's
 //! Barecasco test of surface_detection.hpp: |sum_j x_ij / r_ij| >= beta N_i over its
-//! neighbours within h, solids covering) the normal component along n = sum_j W_ij x_ij / r_ij
-//! is removed (weighted by W, which vanishes at h, so that a neighbour at r = h that rounding
-//! puts in or out of the row does not tilt the normal), so surface particles slide along the
-//! surface and the surface does not move outwards. A shift is capped at `max_shift` (0.1 dx in the
+//! neighbours within h, solids covering) and in the layers below it that the same test over
+//! the neighbours within the interaction radius H finds (the surface band; H = h without an
+//! interaction force), the normal component along n = sum_j W_H(r_ij) x_ij / r_ij is removed
+//! (weighted by W_H, which vanishes at H, so that a neighbour at r = H that rounding puts in
+//! or out of the row does not tilt the normal), so surface particles slide along the surface
+//! and the surface does not move outwards. A shift is capped at `max_shift` (0.1 dx in the
 //! solver). Optionally the velocity is carried to the new position by a first-order Taylor
 //! expansion, v_i += (grad v)_i delta r_i, grad v_i = sum_j V_j (v_j - v_i) (x) grad W_ij (fluid
 //! only).
@@ -53,7 +55,7 @@ template <int Dim, class ExecutionSpace, class Kernel, class Scalar, class Vecto
 void shift_particles( const ExecutionSpace& space, const Vectors& x, const Vectors& v, const int n,
                       const NeighbourRows<ExecutionSpace>& fluid_rows, const SolidPositions& xb,
                       const SolidVolumes& vb, const NeighbourRows<ExecutionSpace>& solid_rows,
-                      const Kernel& w, const Scalar v0, const Scalar h,
+                      const Kernel& w, const Kernel& w_large, const Scalar v0, const Scalar h,
                       const ParticleShifting<Scalar>& shifting, const Vectors& x_out,
                       const Vectors& v_out )
 {
@@ -73,7 +75,6 @@ void shift_particles( const ExecutionSpace& space, const Vectors& x, const Vecto
             const vec_type vi = v( i );
             vec_type grad_c = vec_type::zero();
             vec_type outward = vec_type::zero(); // sum_j x_ij / r_ij (Barecasco)
-            vec_type normal = vec_type::zero();  // sum_j W_ij x_ij / r_ij (smooth at r = h)
             mat_type grad_v = mat_type::zero();
             int count = 0;
             frows.for_near( i, [&]( const int j ) {
@@ -84,7 +85,6 @@ void shift_particles( const ExecutionSpace& space, const Vectors& x, const Vecto
                 const vec_type g = w.gradient( d, r );
                 grad_c += g * v0;
                 outward += d * ( Scalar( 1 ) / r );
-                normal += d * ( w.value( r ) / r );
                 ++count;
                 if ( correct_v )
                     grad_v.add_outer( v( j ) - vi, g, v0 );
@@ -96,16 +96,31 @@ void shift_particles( const ExecutionSpace& space, const Vectors& x, const Vecto
                     return;
                 grad_c += w.gradient( d, r ) * vb( b );
                 outward += d * ( Scalar( 1 ) / r );
-                normal += d * ( w.value( r ) / r );
                 ++count;
             } );
+            // the surface band: the outermost layer (the test over the neighbours within h)
+            // and the layers below it that the same test over the neighbours within the
+            // interaction radius H >= h finds; its normal from W_H-weighted unit vectors
+            vec_type outward_large = vec_type::zero(), normal = vec_type::zero();
+            int count_large = 0;
+            auto add_large = [&]( const vec_type& d ) {
+                const Scalar r = norm( d );
+                if ( !( r > Scalar( 0 ) ) )
+                    return;
+                outward_large += d * ( Scalar( 1 ) / r );
+                normal += d * ( w_large.value( r ) / r );
+                ++count_large;
+            };
+            frows.for_all( i, [&]( const int j ) { add_large( xi - x( j ) ); } );
+            srows.for_all( i, [&]( const int b ) { add_large( xi - xb( b ) ); } );
             vec_type shift = grad_c * ( -scale );
-            const Scalar out_len = norm( outward );
+            const bool surface = norm( outward ) >= beta * static_cast<Scalar>( count ) ||
+                                 norm( outward_large ) >= beta * static_cast<Scalar>( count_large );
+            const Scalar n_len = norm( normal );
             if ( count == 0 )
                 shift = vec_type::zero();
-            else if ( out_len >= beta * static_cast<Scalar>( count ) )
+            else if ( surface )
             {
-                const Scalar n_len = norm( normal );
                 if ( n_len > Scalar( 0 ) )
                 {
                     const vec_type nrm = normal * ( Scalar( 1 ) / n_len );

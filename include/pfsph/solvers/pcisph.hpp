@@ -793,7 +793,8 @@ class PcisphSolver
         s.surface_threshold = Dim == 2 ? Scalar( 0.25 ) : Scalar( 0.2 );
         s.velocity_correction = _config.shifting_velocity_correction;
         shift_particles<Dim>( _space, _fluid.x, _fluid.v, _fluid.count, _fluid_rows, _solid.x,
-                              _solid.volume, _solid_rows, _w, _v0, _h, s, _x_pred, _v_shift );
+                              _solid.volume, _solid_rows, _w, _w_large, _v0, _h, s, _x_pred,
+                              _v_shift );
         if ( s.velocity_correction )
             measure_motion();
     }
