@@ -169,6 +169,53 @@ TYPED_TEST( Shifting, DisplacedParticleMovesBackMomentumKept )
     EXPECT_EQ( solver.fluid().count, static_cast<int>( fluid.size() ) );
 }
 
+// Documents why shifting cannot fluidise the soft-solid drops (docs/PAIRWISE_FORCE.md 6c): an
+// area-preserving stretch x (1 + e), y / (1 + e) of a lattice (the deformation of the mode-2
+// drop) leaves every particle's neighbourhood inversion-symmetric, so grad C = 0 and the
+// interior keeps its strain; only the particles within h of the block's edges move.
+TYPED_TEST( Shifting, AffineStrainIsNotRelaxed )
+{
+    constexpr int Dim = TypeParam::dim;
+    using Scalar = typename TypeParam::scalar_type;
+    using V = pfsph::Vec<Dim, Scalar>;
+    using Solver = pfsph::PcisphSolver<Dim, Scalar, exec>;
+    const int n = Dim == 2 ? 14 : 8;
+    const double e = 0.05;
+    int counts[3] = { n, n, n };
+    auto x = pfsph_test::lattice_block<Dim, Scalar>( V::zero(), counts, kDx );
+    for ( auto& p : x )
+    {
+        p[0] = Scalar( double( p[0] ) * ( 1 + e ) );
+        p[1] = Scalar( double( p[1] ) / ( 1 + e ) );
+    }
+    const std::vector<pfsph::Phase> phases = { { "water", true, 1000.0 } };
+    Solver solver( shifting_config<Dim, Scalar>( 0.05, -5 * kDx, ( n + 5 ) * kDx ), phases );
+    solver.set_particles( x, std::vector<V>( x.size(), V::zero() ),
+                          std::vector<int>( x.size(), 0 ) );
+    solver.update_neighbours();
+    const auto x0 = frozen_copy( solver.fluid().x );
+    solver.shift();
+    const auto x1 = frozen_copy( solver.fluid().x );
+    const double h = 2 * kDx, margin = h * ( 1 + e ) + 1e-6 * kDx;
+    double interior = 0, edge = 0;
+    for ( int i = 0; i < solver.fluid().count; ++i )
+    {
+        bool inside = true;
+        for ( int d = 0; d < Dim; ++d )
+        {
+            const double extent = double( ( n - 1 ) * kDx ) * ( d == 0   ? 1 + e
+                                                                : d == 1 ? 1 / ( 1 + e )
+                                                                         : 1 );
+            inside =
+                inside && double( x0( i )[d] ) > margin && double( x0( i )[d] ) < extent - margin;
+        }
+        const double moved = double( norm( x1( i ) - x0( i ) ) );
+        ( inside ? interior : edge ) = std::max( inside ? interior : edge, moved );
+    }
+    EXPECT_LT( interior, pfsph_test::tolerance<Scalar>( 1e-9, 1e-4 ) * kDx );
+    EXPECT_GT( edge, 1e-3 * kDx ); // the edges do move: the pass is active
+}
+
 TYPED_TEST( Shifting, CoefficientIsValidated )
 {
     constexpr int Dim = TypeParam::dim;
