@@ -40,7 +40,7 @@ struct StageTimes
     double predict = 0;      //!< the first predicted positions of a step
     double density = 0;      //!< predicted density, pressure update (+ per-iteration force)
     double pressure = 0;     //!< pressure acceleration and the next iteration's prediction
-    double integrate = 0;    //!< time integration and motion measures
+    double integrate = 0;    //!< time integration, motion measures, particle shifting
     long long steps = 0;
     long long iterations = 0;
     double total() const
