@@ -47,8 +47,10 @@ struct ParticleShifting
 };
 
 //! Shifts fluid particles `x(0 .. n-1)` (velocities `v`) as the file comment says, using the
-//! neighbour rows `fluid_rows` / `solid_rows` (solid positions `xb`, volumes `vb`), kernel `w`
-//! (support h) and fluid volume `v0`. `x_out`, `v_out` are scratch of >= n entries.
+//! neighbour rows `fluid_rows` / `solid_rows` (solid positions `xb`, volumes `vb`; near part
+//! within h, far part within H), kernels `w` (support h) and `w_large` (support H, for the
+//! surface band and its normal) and fluid volume `v0`. `x_out`, `v_out` are scratch of >= n
+//! entries.
 //! \tparam Dim spatial dimension
 template <int Dim, class ExecutionSpace, class Kernel, class Scalar, class Vectors,
           class SolidPositions, class SolidVolumes>
