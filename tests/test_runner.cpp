@@ -17,6 +17,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -195,6 +196,32 @@ TEST( Runner, BadScenesFailNamingFileAndFieldAndWriteNothing )
         { "NaN as a string", "particle_spacing", []( json& s ) { s["particle_spacing"] = "NaN"; } },
         { "removed warm start", "solver.warm_start",
           []( json& s ) { s["solver"]["warm_start"] = true; } },
+        { "tracking an unknown phase", "diagnostics.track[0]",
+          []( json& s ) {
+              s["diagnostics"] = { { "track", { "air" } } };
+          } },
+        { "tracking a solid phase", "diagnostics.track[0].phases[0]",
+          []( json& s ) {
+              s["diagnostics"] =
+                  json::parse( R"({ "track": [ { "name": "b", "phases": ["wall"] } ] })" );
+          } },
+        { "tracking a phase twice in one body", "diagnostics.track[0].phases[1]",
+          []( json& s ) {
+              s["diagnostics"] = json::parse(
+                  R"({ "track": [ { "name": "b", "phases": ["water", "water"] } ] })" );
+          } },
+        { "two tracked bodies of one name", "diagnostics.track[1]",
+          []( json& s ) {
+              s["diagnostics"] = { { "track", { "water", "water" } } };
+          } },
+        { "a tracked body that is a number", "diagnostics.track[0]",
+          []( json& s ) {
+              s["diagnostics"] = { { "track", { 3 } } };
+          } },
+        { "an unknown diagnostics key", "diagnostics.bubbles",
+          []( json& s ) {
+              s["diagnostics"] = { { "bubbles", { "water" } } };
+          } },
         { "filter without a force", "interaction.filter",
           []( json& s ) {
               s["interaction"] = { { "force", "none" }, { "filter", json::object() } };
@@ -381,6 +408,250 @@ TEST( Runner, TwoFluidsGetAContactLengthColumn )
         EXPECT_GT( row.back(), 0.12 ) << "contact length at t = " << row[0];
         EXPECT_LT( row.back(), 0.18 ) << "contact length at t = " << row[0];
     }
+}
+
+// ---- tracked bodies: bubble shape metrics --------------------------------------------------
+
+//! Lattice points (spacing dx, cell centres) of the ellipsoid with semi-axes `axes` (dim of
+//! them) round the origin, members; and, if `liquid`, the other points of a box reaching 4 dx
+//! beyond it, non-members.
+struct ShapeCase
+{
+    std::vector<double> x;
+    std::vector<char> member;
+    std::size_t members = 0;
+};
+
+ShapeCase lattice_shape( int dim, const std::vector<std::vector<double>>& centres,
+                         const std::vector<double>& axes, double dx, bool liquid )
+{
+    ShapeCase c;
+    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+    for ( const auto& o : centres )
+        for ( int d = 0; d < dim; ++d )
+        {
+            lo[d] = std::min( lo[d], o[d] - axes[d] - 4 * dx );
+            hi[d] = std::max( hi[d], o[d] + axes[d] + 4 * dx );
+        }
+    int cells[3] = { 1, 1, 1 };
+    for ( int d = 0; d < dim; ++d )
+        cells[d] = static_cast<int>( std::ceil( ( hi[d] - lo[d] ) / dx ) );
+    for ( int k = 0; k < cells[2]; ++k )
+        for ( int j = 0; j < cells[1]; ++j )
+            for ( int i = 0; i < cells[0]; ++i )
+            {
+                const int g[3] = { i, j, k };
+                double p[3] = { 0, 0, 0 };
+                for ( int d = 0; d < dim; ++d )
+                    p[d] = lo[d] + ( g[d] + 0.5 ) * dx;
+                bool in = false;
+                for ( const auto& o : centres )
+                {
+                    double q = 0;
+                    for ( int d = 0; d < dim; ++d )
+                        q += ( p[d] - o[d] ) * ( p[d] - o[d] ) / ( axes[d] * axes[d] );
+                    in = in || q <= 1.0;
+                }
+                if ( !in && !liquid )
+                    continue;
+                for ( int d = 0; d < dim; ++d )
+                    c.x.push_back( p[d] );
+                c.member.push_back( in ? 1 : 0 );
+                c.members += in ? 1 : 0;
+            }
+    return c;
+}
+
+//! Shape metrics of a lattice ellipse / ellipsoid, in liquid or in void, with the solver's
+//! kernel (cubic spline, h = 2 dx) and V0 = 1 / (lattice kernel sum).
+template <int Dim>
+pfsph::io::ShapeMetrics lattice_metrics( const std::vector<std::vector<double>>& centres,
+                                         const std::vector<double>& axes, bool liquid,
+                                         double& lattice_content )
+{
+    const double dx = 0.01, h = 2 * dx;
+    const auto w = pfsph::CubicSpline<Dim, double>::with_support( h );
+    double sum = 0;
+    for ( int k = Dim == 3 ? -3 : 0; k <= ( Dim == 3 ? 3 : 0 ); ++k )
+        for ( int j = -3; j <= 3; ++j )
+            for ( int i = -3; i <= 3; ++i )
+                sum += w.value( dx * std::sqrt( double( i * i + j * j + k * k ) ) );
+    const double v0 = 1.0 / sum;
+    const ShapeCase c = lattice_shape( Dim, centres, axes, dx, liquid );
+    lattice_content = c.members * std::pow( dx, Dim );
+    return pfsph::io::shape_metrics( Dim, c.member.size(), c.x.data(), c.member.data(), dx, h, v0,
+                                     [&]( double r ) { return w.value( r ); } );
+}
+
+// Known shapes on the particle lattice (dx = 1 cm), in liquid (the colour field is
+// Shepard-normalised) and alone in void (a bubble in air). Expected roundness: circle and
+// sphere 1; ellipse with axes 2:1, Ramanujan's perimeter: 2 pi sqrt(2) / (pi (9 - sqrt(35))) =
+// 0.9172; prolate spheroid 2:1:1, S = 2 pi b^2 (1 + a / (b e) asin e), e = sqrt(3) / 2:
+// sphericity 0.9288; two separate equal circles 1/sqrt(2). Measured: every lattice shape comes
+// out 1.9-2.5% below its smooth value (disc 0.9766, ellipse 0.8998, two discs 0.6909, ball
+// 0.9762, spheroid 0.9056, in liquid and in void alike): the contour follows the staircase of
+// the lattice particles. Gates: within 0.035 of the smooth value, ellipse and spheroid at least
+// 0.05 below the round shape of their dimension (the measure tells them apart), contour content
+// within 6% of the particles' count dx^dim. The contouring alone, on smooth fields, is tested
+// in ContourOfSmoothFields to 0.3%.
+TEST( Runner, ShapeMetricsOfKnownShapes )
+{
+    struct Case
+    {
+        const char* what;
+        int dim;
+        std::vector<std::vector<double>> centres;
+        std::vector<double> axes;
+        double roundness, tolerance;
+        int clusters;
+    };
+    const double pi = 3.14159265358979323846;
+    const double ellipse = 2 * pi * std::sqrt( 2.0 ) / ( pi * ( 9 - std::sqrt( 35.0 ) ) );
+    const double e = std::sqrt( 3.0 ) / 2;
+    const double spheroid_area = 2 * pi * ( 1 + 2 / e * std::asin( e ) );
+    const double spheroid =
+        std::cbrt( pi ) * std::pow( 6 * 4.0 / 3 * pi * 2, 2.0 / 3 ) / spheroid_area;
+    const std::vector<Case> cases = {
+        { "disc R = 12 dx", 2, { { 0, 0 } }, { 0.12, 0.12 }, 1.0, 0.035, 1 },
+        { "ellipse 16 x 8 dx", 2, { { 0, 0 } }, { 0.16, 0.08 }, ellipse, 0.035, 1 },
+        { "two discs R = 10 dx, 4 dx apart",
+          2,
+          { { 0, 0 }, { 0.24, 0 } },
+          { 0.1, 0.1 },
+          1 / std::sqrt( 2.0 ),
+          0.035,
+          2 },
+        { "ball R = 7 dx", 3, { { 0, 0, 0 } }, { 0.07, 0.07, 0.07 }, 1.0, 0.035, 1 },
+        { "prolate spheroid 10 x 5 x 5 dx",
+          3,
+          { { 0, 0, 0 } },
+          { 0.05, 0.05, 0.1 },
+          spheroid,
+          0.035,
+          1 },
+    };
+    std::vector<double> found;
+    for ( const Case& c : cases )
+        for ( bool liquid : { true, false } )
+        {
+            SCOPED_TRACE( std::string( c.what ) + ( liquid ? " in liquid" : " in void" ) );
+            double content = 0;
+            const pfsph::io::ShapeMetrics m =
+                c.dim == 2 ? lattice_metrics<2>( c.centres, c.axes, liquid, content )
+                           : lattice_metrics<3>( c.centres, c.axes, liquid, content );
+            std::printf( "  %-34s %-9s roundness %.4f (expected %.4f), content / N dx^d %.4f, "
+                         "clusters %d\n",
+                         c.what, liquid ? "liquid" : "void", m.roundness, c.roundness,
+                         m.content / content, m.clusters );
+            EXPECT_NEAR( m.roundness, c.roundness, c.tolerance );
+            EXPECT_NEAR( m.content / content, 1.0, 0.06 );
+            EXPECT_EQ( m.clusters, c.clusters );
+            found.push_back( m.roundness );
+        }
+    // order of `cases`, liquid and void each: disc, ellipse, two discs, ball, spheroid
+    EXPECT_LT( found[2], found[0] - 0.05 );
+    EXPECT_LT( found[8], found[6] - 0.05 );
+}
+
+// The contouring on smooth fields c = 1 - q / 2 (q the ellipsoidal radius; the level 1/2 lies
+// exactly on the ellipse / ellipsoid), sampled at R / 20 (2D) and R / 12 (3D): circularity and
+// sphericity within 0.003 of the analytic values, content within 0.5%.
+TEST( Runner, ContourOfSmoothFields )
+{
+    const double pi = 3.14159265358979323846;
+    for ( double aspect : { 1.0, 2.0 } )
+    {
+        SCOPED_TRACE( "aspect " + std::to_string( aspect ) );
+        // 2D: semi-axes aspect x 1 on [-3, 3] x [-1.5, 1.5], cell 0.05
+        const double cell2 = 0.05;
+        const int nx = 121, ny = 61;
+        std::vector<double> c2( std::size_t( nx ) * ny );
+        for ( int j = 0; j < ny; ++j )
+            for ( int i = 0; i < nx; ++i )
+            {
+                const double x = -3 + i * cell2, y = -1.5 + j * cell2;
+                c2[std::size_t( j ) * nx + i] = 1 - 0.5 * std::hypot( x / aspect, y );
+            }
+        double area = 0, perimeter = 0;
+        pfsph::io::impl::contour_2d( c2, nx, ny, cell2, area, perimeter );
+        const double a = aspect, b = 1;
+        const double p_exact = pi * ( 3 * ( a + b ) - std::sqrt( ( 3 * a + b ) * ( a + 3 * b ) ) );
+        EXPECT_NEAR( area / ( pi * a * b ), 1.0, 0.005 );
+        EXPECT_NEAR( 2 * std::sqrt( pi * area ) / perimeter,
+                     2 * std::sqrt( pi * pi * a * b ) / p_exact, 0.003 );
+        // 3D: prolate spheroid, semi-axes 1, 1, aspect on a box of half-widths 1.5, 1.5, 3
+        const double cell3 = 1.0 / 12;
+        const int n3[3] = { 37, 37, 73 };
+        std::vector<double> c3( std::size_t( n3[0] ) * n3[1] * n3[2] );
+        for ( int k = 0; k < n3[2]; ++k )
+            for ( int j = 0; j < n3[1]; ++j )
+                for ( int i = 0; i < n3[0]; ++i )
+                {
+                    const double x = -1.5 + i * cell3, y = -1.5 + j * cell3, z = -3 + k * cell3;
+                    c3[( std::size_t( k ) * n3[1] + j ) * n3[0] + i] =
+                        1 - 0.5 * std::sqrt( x * x + y * y + z * z / ( aspect * aspect ) );
+                }
+        double volume = 0, surface = 0;
+        pfsph::io::impl::contour_3d( c3, n3[0], n3[1], n3[2], cell3, volume, surface );
+        const double e = std::sqrt( 1 - 1 / ( aspect * aspect ) );
+        const double s_exact =
+            aspect == 1.0 ? 4 * pi : 2 * pi * ( 1 + aspect / e * std::asin( e ) );
+        const double v_exact = 4.0 / 3 * pi * aspect;
+        EXPECT_NEAR( volume / v_exact, 1.0, 0.005 );
+        EXPECT_NEAR( std::cbrt( pi ) * std::pow( 6 * volume, 2.0 / 3 ) / surface,
+                     std::cbrt( pi ) * std::pow( 6 * v_exact, 2.0 / 3 ) / s_exact, 0.003 );
+        std::printf( "  aspect %.0f: 2D area %.5f / %.5f, perimeter %.5f / %.5f; 3D volume %.5f / "
+                     "%.5f, surface %.5f / %.5f\n",
+                     aspect, area, pi * a * b, perimeter, p_exact, volume, v_exact, surface,
+                     s_exact );
+    }
+}
+
+// A gas disc in the tiny tank, tracked: the CSV gets the track_gas_* columns, the body's count,
+// a centre at the disc's centre at t = 0 and a circularity near 1 (it hardly moves in 4 ms).
+TEST( Runner, TrackedBubbleGetsCentreRiseVelocityAndCircularityColumns )
+{
+    const fs::path dir = scratch( "track" );
+    json scene = tiny_scene();
+    scene["phases"] = json::parse( R"([
+        { "name": "water", "kind": "fluid", "rest_density": 1000.0 },
+        { "name": "gas", "kind": "fluid", "rest_density": 1000.0 },
+        { "name": "wall", "kind": "solid" } ])" );
+    scene["fluid_blocks"] = json::parse( R"([
+        { "phase": "gas", "sphere": { "center": [0.05, 0.07], "radius": 0.03 } },
+        { "phase": "water", "box": { "min": [0.0, 0.0], "max": [0.1, 0.15] } } ])" );
+    scene["diagnostics"] = json::parse( R"({ "track": [ "gas",
+        { "name": "all", "phases": ["water", "gas"] } ] })" );
+    RunnerOptions options;
+    options.end = 0.004;
+    options.quiet = true;
+    const RunResult result = run( dir, scene, dir / "out", options );
+    ASSERT_EQ( result.code, pfsph::io::exit_done ) << result.messages;
+    std::string header;
+    const auto rows = csv_rows( dir / "out" / "diagnostics.csv", header );
+    ASSERT_FALSE( rows.empty() );
+    const std::string expected =
+        "contact_water_gas,track_gas_count,track_gas_volume,track_gas_com_x,track_gas_com_y,"
+        "track_gas_rise_velocity,track_gas_contour_area,track_gas_circularity,track_gas_clusters,"
+        "track_all_count,track_all_volume,track_all_com_x,track_all_com_y,track_all_rise_velocity,"
+        "track_all_contour_area,track_all_circularity,track_all_clusters";
+    ASSERT_GE( header.size(), expected.size() );
+    EXPECT_EQ( header.substr( header.size() - expected.size() ), expected ) << header;
+    const std::size_t gas = rows[0].size() - 16;
+    for ( const auto& row : rows )
+    {
+        SCOPED_TRACE( "t = " + std::to_string( row[0] ) );
+        EXPECT_GT( row[gas], 20.0 );                           // count: a disc of 3 dx radius
+        EXPECT_NEAR( row[gas + 5] / row[gas + 1], 1.0, 0.15 ); // contour area / count V0
+        EXPECT_GT( row[gas + 6], 0.9 );                        // circularity
+        EXPECT_EQ( row[gas + 7], 1.0 );                        // one cluster
+        EXPECT_EQ( row[gas + 8], 150.0 );                      // every particle in "all"
+        EXPECT_EQ( row[gas + 15], 1.0 );
+    }
+    EXPECT_NEAR( rows[0][gas + 2], 0.05, 1e-9 ); // centre of the disc, symmetric lattice
+    EXPECT_NEAR( rows[0][gas + 3], 0.07, 1e-9 );
+    EXPECT_EQ( rows[0][gas + 4], 0.0 );      // at rest
+    EXPECT_LT( rows.back()[gas + 12], 0.0 ); // the whole fluid falls: negative rise velocity
 }
 
 // ---- a blow-up -----------------------------------------------------------------------------

@@ -23,7 +23,16 @@
 //!   phase without particles;
 //! - with two or more fluid phases, for each pair A, B (in phase order): `contact_A_B`, the
 //!   contact length (2D, m) or area (3D, m^2) between them from `contact_lengths`
-//!   (docs/MULTIPHASE.md).
+//!   (docs/MULTIPHASE.md);
+//! - per tracked body T (the scene's `diagnostics.track`, in order): `track_T_count`,
+//!   `track_T_volume` (count V0), `track_T_com_x/y[/z]` (centre of mass; all particles have V0,
+//!   so it is also the volume-weighted mean position), `track_T_rise_velocity` (mean velocity
+//!   along "up", against gravity; the last axis without gravity), `track_T_contour_area` (2D) /
+//!   `track_T_contour_volume` (3D) and `track_T_circularity` (2D) / `track_T_sphericity` (3D)
+//!   of the colour-field iso-contour, `track_T_clusters` (connected pieces) (shape_metrics.hpp);
+//!   NaN for a body without particles (clusters 0).
+
+#include "pfsph/io/shape_metrics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -208,6 +217,55 @@ std::vector<double> contact_lengths( int dim, std::size_t n, const Real* positio
     return out;
 }
 
+//! Statistics of a tracked body (a bubble): the particles of a set of phases.
+struct TrackedStatistics
+{
+    std::size_t count = 0;
+    double volume = 0.0;           //!< count * V0
+    double center_of_mass[3] = {}; //!< NaN when count == 0
+    double rise_velocity = 0.0;    //!< mean velocity along `up`; NaN when count == 0
+    ShapeMetrics shape;            //!< contour content, boundary, roundness; NaN when count == 0
+};
+
+//! Statistics of the particles whose phase has `in_body[phase] != 0` among `n` fluid particles.
+//! `up` (`dim` components, unit length) is the rise direction; `weight`, `h`, `dx`, `rest_volume`
+//! as in `shape_metrics`. All particles have the same volume, so every mean is volume-weighted.
+template <class Real, class Weight>
+TrackedStatistics tracked_statistics( int dim, std::size_t n, const Real* positions,
+                                      const Real* velocities, const int* phase,
+                                      const std::vector<char>& in_body, const double* up, double dx,
+                                      double h, double rest_volume, const Weight& weight )
+{
+    TrackedStatistics t;
+    std::vector<char> member( n, 0 );
+    for ( std::size_t i = 0; i < n; ++i )
+    {
+        if ( !in_body[static_cast<std::size_t>( phase[i] )] )
+            continue;
+        member[i] = 1;
+        ++t.count;
+        for ( int d = 0; d < dim; ++d )
+        {
+            t.center_of_mass[d] += static_cast<double>( positions[i * dim + d] );
+            t.rise_velocity += static_cast<double>( velocities[i * dim + d] ) * up[d];
+        }
+    }
+    t.volume = static_cast<double>( t.count ) * rest_volume;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if ( t.count == 0 )
+    {
+        for ( double& c : t.center_of_mass )
+            c = nan;
+        t.rise_velocity = t.shape.content = t.shape.boundary = t.shape.roundness = nan;
+        return t;
+    }
+    for ( int d = 0; d < dim; ++d )
+        t.center_of_mass[d] /= static_cast<double>( t.count );
+    t.rise_velocity /= static_cast<double>( t.count );
+    t.shape = shape_metrics( dim, n, positions, member.data(), dx, h, rest_volume, weight );
+    return t;
+}
+
 //! Whether every statistic of a phase with particles is finite.
 inline bool finite( const PhaseStatistics& s, int dim )
 {
@@ -234,6 +292,7 @@ struct DiagnosticsRow
     std::vector<PhaseStatistics> phases; //!< of the fluid phases named in the columns, in order
     //! contact_lengths of the fluid phases' pairs (a, b), a < b, in the columns' order
     std::vector<double> contacts;
+    std::vector<TrackedStatistics> tracked; //!< of the tracked bodies named in the columns
 
     //! Name of the first non-finite value ("kinetic_energy", "water_com_x", ...), or "".
     std::string first_non_finite( int dim, const std::vector<std::string>& phase_names ) const
@@ -249,6 +308,15 @@ struct DiagnosticsRow
         for ( std::size_t p = 0; p < phases.size() && p < phase_names.size(); ++p )
             if ( !finite( phases[p], dim ) )
                 return phase_names[p] + " statistics";
+        for ( std::size_t t = 0; t < tracked.size(); ++t )
+        {
+            bool ok = tracked[t].count == 0 || std::isfinite( tracked[t].rise_velocity );
+            for ( int d = 0; d < dim; ++d )
+                ok = ok &&
+                     ( tracked[t].count == 0 || std::isfinite( tracked[t].center_of_mass[d] ) );
+            if ( !ok )
+                return "statistics of tracked body " + std::to_string( t );
+        }
         return "";
     }
 };
@@ -262,9 +330,10 @@ inline const char* axis_name( int d )
 } // namespace impl
 
 //! Column names of `diagnostics.csv` for a run in `dim` dimensions with fluid phases
-//! `phase_names` (see the file comment).
-inline std::vector<std::string> diagnostics_columns( int dim,
-                                                     const std::vector<std::string>& phase_names )
+//! `phase_names` and tracked bodies `tracked_names` (see the file comment).
+inline std::vector<std::string>
+diagnostics_columns( int dim, const std::vector<std::string>& phase_names,
+                     const std::vector<std::string>& tracked_names = {} )
 {
     std::vector<std::string> columns = {
         "time",          "step",   "dt", "kinetic_energy", "max_density_error", "pcisph_iterations",
@@ -285,6 +354,18 @@ inline std::vector<std::string> diagnostics_columns( int dim,
     for ( std::size_t a = 0; a < phase_names.size(); ++a )
         for ( std::size_t b = a + 1; b < phase_names.size(); ++b )
             columns.push_back( "contact_" + phase_names[a] + "_" + phase_names[b] );
+    for ( const std::string& name : tracked_names )
+    {
+        const std::string t = "track_" + name + "_";
+        columns.push_back( t + "count" );
+        columns.push_back( t + "volume" );
+        for ( int d = 0; d < dim; ++d )
+            columns.push_back( t + "com_" + impl::axis_name( d ) );
+        columns.push_back( t + "rise_velocity" );
+        columns.push_back( t + ( dim == 2 ? "contour_area" : "contour_volume" ) );
+        columns.push_back( t + ( dim == 2 ? "circularity" : "sphericity" ) );
+        columns.push_back( t + "clusters" );
+    }
     return columns;
 }
 
@@ -312,6 +393,17 @@ inline std::vector<double> diagnostics_values( int dim, const DiagnosticsRow& ro
     for ( std::size_t k = 0; k < pairs; ++k )
         values.push_back( k < row.contacts.size() ? row.contacts[k]
                                                   : std::numeric_limits<double>::quiet_NaN() );
+    for ( const TrackedStatistics& t : row.tracked )
+    {
+        values.push_back( static_cast<double>( t.count ) );
+        values.push_back( t.volume );
+        for ( int d = 0; d < dim; ++d )
+            values.push_back( t.center_of_mass[d] );
+        values.push_back( t.rise_velocity );
+        values.push_back( t.shape.content );
+        values.push_back( t.shape.roundness );
+        values.push_back( static_cast<double>( t.shape.clusters ) );
+    }
     return values;
 }
 

@@ -298,6 +298,21 @@ class SceneRun
         {
             throw SceneError( spec.source + ": the solver rejects the particles: " + error.what() );
         }
+        for ( const TrackSpec& body : spec.diagnostics.track )
+        {
+            std::vector<char> in_body( spec.phases.size(), 0 );
+            for ( int p : body.phases )
+                in_body[static_cast<std::size_t>( p )] = 1;
+            _tracked.push_back( in_body );
+            _tracked_names.push_back( body.name );
+        }
+        // Rise direction: against gravity; the last axis without gravity.
+        double g = 0.0;
+        for ( int d = 0; d < Dim; ++d )
+            g += spec.gravity[d] * spec.gravity[d];
+        g = std::sqrt( g );
+        for ( int d = 0; d < Dim; ++d )
+            _up[d] = g > 0.0 ? -spec.gravity[d] / g : ( d == Dim - 1 ? 1.0 : 0.0 );
         _initial_fluid = particles.fluid_count();
         _solid_count = particles.solid_count();
         setup_image( particles );
@@ -322,7 +337,8 @@ class SceneRun
             write_solids( dir / "solids.vtu" );
         }
         if ( _spec.output.csv )
-            _csv.emplace( dir / "diagnostics.csv", diagnostics_columns( Dim, _fluid_names ) );
+            _csv.emplace( dir / "diagnostics.csv",
+                          diagnostics_columns( Dim, _fluid_names, _tracked_names ) );
 
         ProgressDisplay progress( _out, mode );
         const double end = _spec.time.end;
@@ -515,6 +531,18 @@ class SceneRun
                         contact[static_cast<std::size_t>( _fluid_phases[a] ) * np +
                                 static_cast<std::size_t>( _fluid_phases[b] )] );
         }
+        if ( !_tracked.empty() )
+        {
+            const auto w = _solver.kernel();
+            auto weight = [&w]( double r ) {
+                return static_cast<double>( w.value( Scalar( r ) ) );
+            };
+            for ( const std::vector<char>& in_body : _tracked )
+                row.tracked.push_back(
+                    tracked_statistics( Dim, s.count, s.x.data(), s.v.data(), s.phase.data(),
+                                        in_body, _up, _spec.particle_spacing,
+                                        static_cast<double>( _solver.support() ), v0, weight ) );
+        }
         bad = row.first_non_finite( Dim, _fluid_names );
         if ( !bad.empty() )
             return "non-finite diagnostic: " + bad;
@@ -706,9 +734,12 @@ class SceneRun
     std::ostream& _out;
     std::string _choice;
     Solver _solver;
-    std::vector<double> _rest_density;     //!< per phase (0 for solids)
-    std::vector<int> _fluid_phases;        //!< indices of the fluid phases
-    std::vector<std::string> _fluid_names; //!< their names
+    std::vector<double> _rest_density;       //!< per phase (0 for solids)
+    std::vector<int> _fluid_phases;          //!< indices of the fluid phases
+    std::vector<std::string> _fluid_names;   //!< their names
+    std::vector<std::vector<char>> _tracked; //!< per tracked body: in_body[phase]
+    std::vector<std::string> _tracked_names;
+    double _up[3] = { 0, 0, 0 }; //!< rise direction of the tracked bodies
     std::size_t _initial_fluid = 0;
     std::size_t _solid_count = 0;
     std::optional<VtkSeries> _series;

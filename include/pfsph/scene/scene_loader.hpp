@@ -416,6 +416,83 @@ inline void read_output( SceneSpec& spec, const ObjectReader& root )
     output.image_width = reader.integer( "image_width", 16, 16384, output.image_width );
 }
 
+//! Reads a phase name at `value` (field `path`) that must name a fluid phase.
+inline int read_fluid_phase_name( const SceneSpec& spec, const nlohmann::json& value,
+                                  const std::string& path, const std::string& source )
+{
+    std::string list;
+    for ( const PhaseSpec& phase : spec.phases )
+        if ( phase.is_fluid() )
+            list += ( list.empty() ? "" : ", " ) + phase.name;
+    if ( !value.is_string() )
+        throw_field_error( source, path,
+                           "expected the name of a fluid phase (" + list + "), got " +
+                               describe_value( value ) );
+    const std::string name = value.get<std::string>();
+    const int index = spec.phase_index( name );
+    if ( index < 0 || !spec.phases[index].is_fluid() )
+        throw_field_error( source, path,
+                           "expected the name of a fluid phase (" + list + "), got \"" + name +
+                               "\"" + ( index < 0 ? "" : ", a solid phase" ) );
+    return index;
+}
+
+inline void read_diagnostics( SceneSpec& spec, const ObjectReader& root )
+{
+    if ( !root.has( "diagnostics" ) )
+        return;
+    ObjectReader reader( root.get( "diagnostics", "an object" ), "diagnostics", root.source(),
+                         { "track" } );
+    if ( !reader.has( "track" ) )
+        return;
+    const nlohmann::json& track = reader.array( "track" );
+    for ( std::size_t t = 0; t < track.size(); ++t )
+    {
+        const std::string path = reader.child_path( "track" ) + "[" + std::to_string( t ) + "]";
+        TrackSpec body;
+        if ( track[t].is_string() )
+        {
+            body.phases.push_back( read_fluid_phase_name( spec, track[t], path, root.source() ) );
+            body.name = spec.phases[body.phases[0]].name;
+        }
+        else
+        {
+            if ( !track[t].is_object() )
+                throw_field_error( root.source(), path,
+                                   "expected a fluid phase name or an object { \"name\": ..., "
+                                   "\"phases\": [...] }, got " +
+                                       describe_value( track[t] ) );
+            ObjectReader item( track[t], path, root.source(), { "name", "phases" } );
+            body.name = item.string( "name" );
+            for ( char c : body.name )
+                if ( !( std::isalnum( static_cast<unsigned char>( c ) ) || c == '_' ) )
+                    item.fail( "name",
+                               "expected letters, digits and '_' only, got \"" + body.name + "\"" );
+            const nlohmann::json& phases = item.array( "phases" );
+            if ( phases.empty() )
+                item.fail( "phases", "expected at least one fluid phase, got []" );
+            for ( std::size_t p = 0; p < phases.size(); ++p )
+            {
+                const std::string ppath =
+                    item.child_path( "phases" ) + "[" + std::to_string( p ) + "]";
+                const int index = read_fluid_phase_name( spec, phases[p], ppath, root.source() );
+                if ( std::find( body.phases.begin(), body.phases.end(), index ) !=
+                     body.phases.end() )
+                    throw_field_error( root.source(), ppath,
+                                       "expected distinct phases, got \"" +
+                                           spec.phases[index].name + "\" a second time" );
+                body.phases.push_back( index );
+            }
+        }
+        for ( const TrackSpec& other : spec.diagnostics.track )
+            if ( other.name == body.name )
+                throw_field_error( root.source(), path,
+                                   "expected a unique tracked body name, got \"" + body.name +
+                                       "\" a second time" );
+        spec.diagnostics.track.push_back( body );
+    }
+}
+
 } // namespace scene
 
 //! Validates a parsed scene document; `source_name` (a file name) prefixes every message.
@@ -425,7 +502,8 @@ inline SceneSpec parse_scene( const nlohmann::json& document, const std::string&
     ObjectReader root( document, "", source_name,
                        { "name", "description", "dim", "scalar", "domain", "particle_spacing",
                          "kernel", "support_factor", "gravity", "time", "solver", "viscosity",
-                         "interaction", "phases", "fluid_blocks", "solid_blocks", "output" } );
+                         "interaction", "phases", "fluid_blocks", "solid_blocks", "output",
+                         "diagnostics" } );
     SceneSpec spec;
     spec.source = source_name;
     spec.name = root.string( "name" );
@@ -447,6 +525,7 @@ inline SceneSpec parse_scene( const nlohmann::json& document, const std::string&
     read_fluid_blocks( spec, root );
     read_solid_blocks( spec, root );
     read_output( spec, root );
+    read_diagnostics( spec, root );
     return spec;
 }
 

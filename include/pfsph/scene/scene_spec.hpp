@@ -133,6 +133,22 @@ struct SolidBlockSpec
     double radius = 0.0;        //!< "sphere_shell", > 0
 };
 
+//! A body the runner follows over time: the particles of one or more fluid phases (a bubble:
+//! its gas, or the film and gas phases of a bubble in air). diagnostics.csv gets its centre of
+//! mass, mean rise velocity, contour size, circularity (2D) / sphericity (3D) and clusters.
+struct TrackSpec
+{
+    std::string name;        //!< column prefix `track_<name>_`; letters, digits and '_' only
+    std::vector<int> phases; //!< indices into `SceneSpec::phases`, fluid phases, distinct
+};
+
+//! Extra diagnostics. Scene file: `"diagnostics": { "track": [ "gas", { "name": "pair",
+//! "phases": ["film", "gas"] } ] }` (a string is a body of that one phase, named after it).
+struct DiagnosticsSpec
+{
+    std::vector<TrackSpec> track;
+};
+
 //! What the runner writes, and where.
 struct OutputSpec
 {
@@ -165,6 +181,7 @@ struct SceneSpec
     std::vector<FluidBlockSpec> fluid_blocks;
     std::vector<SolidBlockSpec> solid_blocks;
     OutputSpec output;
+    DiagnosticsSpec diagnostics;
 
     //! SPH support radius `h = support_factor * particle_spacing`.
     double support_radius() const { return support_factor * particle_spacing; }
