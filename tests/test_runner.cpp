@@ -37,7 +37,9 @@ using pfsph::io::RunnerOptions;
 
 using Choice2d =
     pfsph::io::RunChoice<2, double, pfsph::CubicSpline, pfsph::NoForce, pfsph::NoFilter>;
-using TestChoices = std::tuple<Choice2d>;
+using Choice2dCosine =
+    pfsph::io::RunChoice<2, double, pfsph::CubicSpline, pfsph::CosineForce, pfsph::NoFilter>;
+using TestChoices = std::tuple<Choice2d, Choice2dCosine>;
 
 using pfsph_test::read_text;
 using pfsph_test::write_text;
@@ -652,6 +654,240 @@ TEST( Runner, TrackedBubbleGetsCentreRiseVelocityAndCircularityColumns )
     EXPECT_NEAR( rows[0][gas + 3], 0.07, 1e-9 );
     EXPECT_EQ( rows[0][gas + 4], 0.0 );      // at rest
     EXPECT_LT( rows.back()[gas + 12], 0.0 ); // the whole fluid falls: negative rise velocity
+}
+
+// ---- bubbles in air ------------------------------------------------------------------------
+
+json collide_scene()
+{
+    return json::parse( read_text( PFSPH_SOURCE_DIR "/scenes/bubbles_collide_air_2d.json" ) );
+}
+
+// Bad bubbles_in_air blocks: the error names the file and the field.
+TEST( Runner, BadBubblesInAirFailNamingTheField )
+{
+    struct Case
+    {
+        const char* what;
+        std::string field;
+        std::function<void( json& )> spoil;
+    };
+    const std::vector<Case> cases = {
+        { "no interaction force", "bubbles_in_air",
+          []( json& s ) { s["interaction"]["force"] = "none"; } },
+        { "a phase in two bubbles", "bubbles_in_air.bubbles[1].surface_phase",
+          []( json& s ) { s["bubbles_in_air"]["bubbles"][1]["surface_phase"] = "film_a"; } },
+        { "a solid phase", "bubbles_in_air.bubbles[0].interior_phase",
+          []( json& s ) {
+              s["phases"].push_back( { { "name", "wall" }, { "kind", "solid" } } );
+              s["bubbles_in_air"]["bubbles"][0]["interior_phase"] = "wall";
+          } },
+        { "unequal rest densities", "bubbles_in_air.bubbles[0].interior_phase",
+          []( json& s ) { s["phases"][1]["rest_density"] = 100.0; } },
+        { "a fraction above 1", "bubbles_in_air.bubbles[0].liquid_fraction",
+          []( json& s ) { s["bubbles_in_air"]["bubbles"][0]["liquid_fraction"] = 1.5; } },
+        { "a missing coefficient", "bubbles_in_air.coefficients.gas",
+          []( json& s ) { s["bubbles_in_air"]["coefficients"].erase( "gas" ); } },
+        { "a coefficient Eq. 24 sets", "interaction.coefficients.film_a-gas_a",
+          []( json& s ) {
+              s["interaction"]["coefficients"] = { { "film_a-gas_a", 1.0 } };
+          } },
+    };
+    const fs::path dir = scratch( "bad_air" );
+    for ( const Case& c : cases )
+    {
+        SCOPED_TRACE( c.what );
+        json scene = collide_scene();
+        c.spoil( scene );
+        const RunResult result = run( dir, scene, dir / "out" );
+        EXPECT_EQ( result.code, pfsph::io::exit_failure );
+        EXPECT_NE( result.messages.find( ( dir / "scene.json" ).string() ), std::string::npos )
+            << result.messages;
+        EXPECT_NE( result.messages.find( "\"" + c.field + "\"" ), std::string::npos )
+            << result.messages;
+        EXPECT_NE( result.messages.find( "expected" ), std::string::npos ) << result.messages;
+        EXPECT_FALSE( fs::exists( dir / "out" ) );
+    }
+}
+
+// The two colliding bubbles of scenes/bubbles_collide_air_2d.json, 4 ms: the film columns are
+// written; each bubble's liquid volume a N_s V0 stays at its initial value (0.5 N_s(0) V0) to
+// round-off while the surface count changes (the relabelling follows the motion), liquid + gas
+// = N V0, and the summary reports the largest liquid volume error and no clamped update.
+TEST( Runner, BubblesInAirKeepTheirLiquidVolume )
+{
+    const fs::path dir = scratch( "air" );
+    RunnerOptions options;
+    options.end = 0.004;
+    options.quiet = true;
+    const RunResult result = run( dir, collide_scene(), dir / "out", options );
+    ASSERT_EQ( result.code, pfsph::io::exit_done ) << result.messages;
+    std::string header;
+    const auto rows = csv_rows( dir / "out" / "diagnostics.csv", header );
+    ASSERT_EQ( rows.size(), 5u );
+    const std::string expected =
+        "film_film_a_fraction,film_film_a_surface_count,film_film_a_liquid_volume,"
+        "film_film_a_gas_volume,film_film_b_fraction,film_film_b_surface_count,"
+        "film_film_b_liquid_volume,film_film_b_gas_volume";
+    ASSERT_GE( header.size(), expected.size() );
+    EXPECT_EQ( header.substr( header.size() - expected.size() ), expected ) << header;
+    const std::size_t f = rows[0].size() - 8;
+    // V0 from the phase columns: film_a_volume / film_a_count (the first phase)
+    const double v0 = rows[0][9] / rows[0][8];
+    double count_min = 1e9, count_max = 0;
+    for ( int b = 0; b < 2; ++b )
+    {
+        const std::size_t c = f + 4 * b;
+        const double liquid0 = rows[0][c + 2];
+        EXPECT_NEAR( rows[0][c], 0.5, 1e-12 );
+        EXPECT_NEAR( liquid0, 0.5 * rows[0][c + 1] * v0, 1e-12 * liquid0 );
+        for ( const auto& row : rows )
+        {
+            SCOPED_TRACE( "bubble " + std::to_string( b ) + ", t = " + std::to_string( row[0] ) );
+            EXPECT_NEAR( row[c + 2], liquid0, 1e-10 * liquid0 );
+            EXPECT_NEAR( row[c], row[c + 2] / ( row[c + 1] * v0 ), 1e-12 );
+            // N V0 of the bubble = film_X_volume + gas_X_volume (phase columns, 10 per phase in 2D)
+            const double particles = row[8 + 10 * ( 2 * b ) + 1] + row[8 + 10 * ( 2 * b + 1 ) + 1];
+            EXPECT_NEAR( row[c + 2] + row[c + 3], particles, 1e-10 * particles ); // CSV: 12 digits
+            EXPECT_NEAR( row[8 + 10 * ( 2 * b )], row[c + 1], 0.0 ); // film count = N_s
+            count_min = std::min( count_min, row[c + 1] );
+            count_max = std::max( count_max, row[c + 1] );
+        }
+    }
+    EXPECT_GT( count_max, count_min );
+    const json summary = json::parse( read_text( dir / "out" / "summary.json" ) );
+    EXPECT_LT( summary["bubbles_in_air"]["max_liquid_volume_error"].get<double>(), 1e-12 );
+    EXPECT_EQ( summary["bubbles_in_air"]["clamped_updates"], 0 );
+}
+
+// ---- emitters --------------------------------------------------------------------------------
+
+//! The tiny tank without gravity and without fluid blocks, a nozzle at (0.05, 0.1) shooting
+//! along +x at 0.5 m/s, cross-section 2 cm (dx = 0.5 cm: 4 particles a layer), 0.1 s.
+json jet_scene()
+{
+    json scene = tiny_scene();
+    scene["particle_spacing"] = 0.005;
+    scene["gravity"] = { 0.0, 0.0 };
+    scene["time"] = { { "end", 0.1 }, { "dt_max", 1e-3 } };
+    scene["fluid_blocks"] = json::array();
+    scene["emitters"] = json::parse( R"([ { "phase": "water", "position": [0.05, 0.1],
+        "direction": [2.0, 0.0], "speed": 0.5, "radius": 0.01, "stop": 0.08 } ])" );
+    scene["output"] = { { "interval", 0.01 }, { "png", false }, { "vtk", false } };
+    return scene;
+}
+
+// Emitted count = 4 particles x (floor(U min(t, stop) / dx) + 1) layers at every output time
+// (within one layer, as asked; measured: exactly), every particle leaves with the nozzle's
+// velocity (the jet meets nothing and has no gravity: mean velocity (0.5, 0) to round-off), the
+// jet's rear stays at the nozzle while it emits.
+TEST( Runner, EmitterAddsThePredictedLayersAtTheSetVelocity )
+{
+    const fs::path dir = scratch( "emitter" );
+    RunnerOptions options;
+    options.quiet = true;
+    const RunResult result = run( dir, jet_scene(), dir / "out", options );
+    ASSERT_EQ( result.code, pfsph::io::exit_done ) << result.messages;
+    std::string header;
+    const auto rows = csv_rows( dir / "out" / "diagnostics.csv", header );
+    ASSERT_EQ( rows.size(), 11u );
+    EXPECT_EQ( header.substr( header.size() - 20 ), ",emitted,not_emitted" ) << header;
+    const double dx = 0.005, speed = 0.5;
+    for ( const auto& row : rows )
+    {
+        const double t = row[0];
+        SCOPED_TRACE( "t = " + std::to_string( t ) );
+        const double predicted =
+            4.0 * ( std::floor( speed * std::min( t, 0.08 ) / dx + 1e-9 ) + 1 );
+        EXPECT_NEAR( row[8], predicted, 4.0 );        // water_count
+        EXPECT_EQ( row[8], row[row.size() - 2] );     // emitted = count
+        EXPECT_EQ( row.back(), 0.0 );                 // nothing left out
+        EXPECT_NEAR( row[12], speed, 1e-9 );          // water_mean_vx
+        EXPECT_NEAR( row[13], 0.0, 1e-9 );            // water_mean_vy
+        EXPECT_NEAR( row[15], 0.1 - 1.5 * dx, 1e-9 ); // bbox_min_y: 4 points round y = 0.1
+        EXPECT_NEAR( row[17], 0.1 + 1.5 * dx, 1e-9 );
+        if ( t <= 0.08 )
+            EXPECT_LT( row[14], 0.05 + dx ); // bbox_min_x: the latest layer near the nozzle
+        EXPECT_NEAR( row[16], 0.05 + speed * t, 1e-6 ); // bbox_max_x: the first layer
+    }
+    EXPECT_EQ( rows.back()[8], 4.0 * 9 );
+    const json summary = json::parse( read_text( dir / "out" / "summary.json" ) );
+    EXPECT_EQ( summary["emitters"]["emitted"], 36 );
+    EXPECT_EQ( summary["emitters"]["not_emitted"], 0 );
+    EXPECT_EQ( summary["emitters"]["capacity"], 36 ); // the default: every layer due by the end
+}
+
+// A capacity of 10 particles: layers of 4 at t = 0, 0.01, 0.02, ... (dx / U = 0.01 s), so the
+// third layer (t = 0.02 s) fits only in part; the runner adds what fits, says so once, counts
+// the rest in not_emitted (36 - 10 by the end) and finishes normally.
+TEST( Runner, EmitterReportsAFullCapacity )
+{
+    const fs::path dir = scratch( "emitter_full" );
+    json scene = jet_scene();
+    scene["fluid_capacity"] = 10;
+    const RunResult result = run( dir, scene, dir / "out" );
+    ASSERT_EQ( result.code, pfsph::io::exit_done ) << result.messages;
+    EXPECT_NE( result.messages.find( "fluid capacity of 10 particles full at t = 0.02 s" ),
+               std::string::npos )
+        << result.messages;
+    std::string header;
+    const auto rows = csv_rows( dir / "out" / "diagnostics.csv", header );
+    ASSERT_EQ( rows.size(), 11u );
+    EXPECT_EQ( result.messages.find( "full at t" ), result.messages.rfind( "full at t" ) )
+        << "said once";
+    EXPECT_EQ( rows[1].back(), 0.0 ); // t = 0.01: 8 particles
+    EXPECT_EQ( rows[2].back(), 2.0 ); // t = 0.02: 12 due, 10 fit
+    EXPECT_EQ( rows.back()[8], 10.0 );
+    EXPECT_EQ( rows.back()[rows.back().size() - 2], 10.0 );
+    EXPECT_EQ( rows.back().back(), 26.0 );
+    const json summary = json::parse( read_text( dir / "out" / "summary.json" ) );
+    EXPECT_EQ( summary["status"], "ok" );
+    EXPECT_EQ( summary["emitters"]["not_emitted"], 26 );
+    EXPECT_NEAR( summary["emitters"]["capacity_full_at_s"].get<double>(), 0.02, 1e-9 );
+}
+
+TEST( Runner, BadEmittersFailNamingTheField )
+{
+    struct Case
+    {
+        const char* what;
+        std::string field;
+        std::function<void( json& )> spoil;
+    };
+    const std::vector<Case> cases = {
+        { "nozzle outside the domain", "emitters[0].position[0]",
+          []( json& s ) { s["emitters"][0]["position"][0] = 0.5; } },
+        { "no direction", "emitters[0].direction",
+          []( json& s ) {
+              s["emitters"][0]["direction"] = { 0.0, 0.0 };
+          } },
+        { "stop before start", "emitters[0].stop",
+          []( json& s ) { s["emitters"][0]["start"] = 0.09; } },
+        { "zero speed", "emitters[0].speed", []( json& s ) { s["emitters"][0]["speed"] = 0.0; } },
+        { "a solid phase", "emitters[0].phase",
+          []( json& s ) { s["emitters"][0]["phase"] = "wall"; } },
+        { "capacity below the fluid blocks", "fluid_capacity",
+          []( json& s ) {
+              s["fluid_blocks"] = json::parse(
+                  R"([ { "phase": "water", "box": { "min": [0.0, 0.0], "max": [0.1, 0.1] } } ])" );
+              s["fluid_capacity"] = 10;
+          } },
+    };
+    const fs::path dir = scratch( "bad_emitter" );
+    for ( const Case& c : cases )
+    {
+        SCOPED_TRACE( c.what );
+        json scene = jet_scene();
+        c.spoil( scene );
+        const RunResult result = run( dir, scene, dir / "out" );
+        EXPECT_EQ( result.code, pfsph::io::exit_failure );
+        EXPECT_NE( result.messages.find( ( dir / "scene.json" ).string() ), std::string::npos )
+            << result.messages;
+        EXPECT_NE( result.messages.find( "\"" + c.field + "\"" ), std::string::npos )
+            << result.messages;
+        EXPECT_NE( result.messages.find( "expected" ), std::string::npos ) << result.messages;
+        EXPECT_FALSE( fs::exists( dir / "out" ) );
+    }
 }
 
 // ---- a blow-up -----------------------------------------------------------------------------

@@ -30,7 +30,12 @@
 //!   along "up", against gravity; the last axis without gravity), `track_T_contour_area` (2D) /
 //!   `track_T_contour_volume` (3D) and `track_T_circularity` (2D) / `track_T_sphericity` (3D)
 //!   of the colour-field iso-contour, `track_T_clusters` (connected pieces) (shape_metrics.hpp);
-//!   NaN for a body without particles (clusters 0).
+//!   NaN for a body without particles (clusters 0);
+//! - per bubble in air (the scene's `bubbles_in_air.bubbles`, S its surface phase):
+//!   `film_S_fraction` (a), `film_S_surface_count` (N_s), `film_S_liquid_volume` (a N_s V0) and
+//!   `film_S_gas_volume` (N V0 - a N_s V0) (models/bubbles_in_air.hpp);
+//! - with emitters: `emitted` (particles added so far) and `not_emitted` (left out because the
+//!   fluid capacity was full).
 
 #include "pfsph/io/shape_metrics.hpp"
 
@@ -266,6 +271,15 @@ TrackedStatistics tracked_statistics( int dim, std::size_t n, const Real* positi
     return t;
 }
 
+//! The film of one bubble in air (models/bubbles_in_air.hpp) as diagnostics.csv columns.
+struct FilmColumns
+{
+    double fraction = 0.0;
+    double surface_count = 0.0;
+    double liquid_volume = 0.0;
+    double gas_volume = 0.0;
+};
+
 //! Whether every statistic of a phase with particles is finite.
 inline bool finite( const PhaseStatistics& s, int dim )
 {
@@ -293,6 +307,9 @@ struct DiagnosticsRow
     //! contact_lengths of the fluid phases' pairs (a, b), a < b, in the columns' order
     std::vector<double> contacts;
     std::vector<TrackedStatistics> tracked; //!< of the tracked bodies named in the columns
+    std::vector<FilmColumns> films;         //!< of the bubbles in air named in the columns
+    long long emitted = 0;                  //!< particles added by emitters so far
+    long long not_emitted = 0;              //!< emitters' particles left out (capacity full)
 
     //! Name of the first non-finite value ("kinetic_energy", "water_com_x", ...), or "".
     std::string first_non_finite( int dim, const std::vector<std::string>& phase_names ) const
@@ -333,7 +350,8 @@ inline const char* axis_name( int d )
 //! `phase_names` and tracked bodies `tracked_names` (see the file comment).
 inline std::vector<std::string>
 diagnostics_columns( int dim, const std::vector<std::string>& phase_names,
-                     const std::vector<std::string>& tracked_names = {} )
+                     const std::vector<std::string>& tracked_names = {},
+                     const std::vector<std::string>& film_names = {}, bool emitters = false )
 {
     std::vector<std::string> columns = {
         "time",          "step",   "dt", "kinetic_energy", "max_density_error", "pcisph_iterations",
@@ -366,11 +384,21 @@ diagnostics_columns( int dim, const std::vector<std::string>& phase_names,
         columns.push_back( t + ( dim == 2 ? "circularity" : "sphericity" ) );
         columns.push_back( t + "clusters" );
     }
+    for ( const std::string& name : film_names )
+        for ( const char* column :
+              { "_fraction", "_surface_count", "_liquid_volume", "_gas_volume" } )
+            columns.push_back( "film_" + name + column );
+    if ( emitters )
+    {
+        columns.push_back( "emitted" );
+        columns.push_back( "not_emitted" );
+    }
     return columns;
 }
 
-//! The values of `row` in the order of `diagnostics_columns( dim, ... )`.
-inline std::vector<double> diagnostics_values( int dim, const DiagnosticsRow& row )
+//! The values of `row` in the order of `diagnostics_columns( dim, ... )` (`emitters` as there).
+inline std::vector<double> diagnostics_values( int dim, const DiagnosticsRow& row,
+                                               bool emitters = false )
 {
     std::vector<double> values = { row.time,
                                    static_cast<double>( row.step ),
@@ -403,6 +431,14 @@ inline std::vector<double> diagnostics_values( int dim, const DiagnosticsRow& ro
         values.push_back( t.shape.content );
         values.push_back( t.shape.roundness );
         values.push_back( static_cast<double>( t.shape.clusters ) );
+    }
+    for ( const FilmColumns& f : row.films )
+        for ( double v : { f.fraction, f.surface_count, f.liquid_volume, f.gas_volume } )
+            values.push_back( v );
+    if ( emitters )
+    {
+        values.push_back( static_cast<double>( row.emitted ) );
+        values.push_back( static_cast<double>( row.not_emitted ) );
     }
     return values;
 }

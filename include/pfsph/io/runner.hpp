@@ -31,7 +31,9 @@
 #include "pfsph/kernels/cubic_spline.hpp"
 #include "pfsph/kernels/wendland.hpp"
 #include "pfsph/models/anisotropic_filter.hpp"
+#include "pfsph/models/bubbles_in_air.hpp"
 #include "pfsph/models/interaction_force.hpp"
+#include "pfsph/scene/emitter.hpp"
 #include "pfsph/scene/generate.hpp"
 #include "pfsph/scene/scene_loader.hpp"
 #include "pfsph/solvers/pcisph.hpp"
@@ -288,11 +290,34 @@ class SceneRun
                     result[i][d] = Scalar( values[i * Dim + d] );
             return result;
         };
+        // Emitters: room for the initial fluid and every layer due by the end (or the scene's
+        // fluid_capacity).
+        long long capacity = static_cast<long long>( particles.fluid_count() );
+        for ( const EmitterSpec& e : spec.emitters )
+        {
+            _emitters.emplace_back( Dim, spec.particle_spacing, e.geometry );
+            capacity += static_cast<long long>( _emitters.back().per_layer() ) *
+                        _emitters.back().layers_due( spec.time.end );
+        }
+        if ( spec.fluid_capacity > 0 )
+        {
+            if ( spec.fluid_capacity < static_cast<long long>( particles.fluid_count() ) )
+                throw SceneError( spec.source + ": \"fluid_capacity\": expected at least the " +
+                                  std::to_string( particles.fluid_count() ) +
+                                  " fluid particles of the fluid blocks, got " +
+                                  std::to_string( spec.fluid_capacity ) );
+            capacity = spec.fluid_capacity;
+        }
+        if ( capacity > 2147483647LL )
+            throw SceneError( spec.source + ": the emitters need room for " +
+                              std::to_string( capacity ) +
+                              " fluid particles, more than 2^31-1 (set fluid_capacity)" );
         try
         {
             _solver.set_particles( vectors( particles.fluid_positions ),
                                    vectors( particles.fluid_velocities ), particles.fluid_phase,
-                                   vectors( particles.solid_positions ), particles.solid_phase );
+                                   vectors( particles.solid_positions ), particles.solid_phase,
+                                   static_cast<int>( capacity ) );
         }
         catch ( const std::invalid_argument& error )
         {
@@ -313,6 +338,20 @@ class SceneRun
         g = std::sqrt( g );
         for ( int d = 0; d < Dim; ++d )
             _up[d] = g > 0.0 ? -spec.gravity[d] / g : ( d == Dim - 1 ? 1.0 : 0.0 );
+        if ( spec.bubbles_in_air.enabled )
+        {
+            std::vector<FilmBubble> bubbles;
+            for ( const FilmBubbleSpec& b : spec.bubbles_in_air.bubbles )
+            {
+                bubbles.push_back(
+                    FilmBubble{ b.surface_phase, b.interior_phase, b.liquid_fraction } );
+                _film_names.push_back( spec.phases[b.surface_phase].name );
+            }
+            const int np = static_cast<int>( spec.phases.size() );
+            _film.emplace( bubbles, CoefficientMatrix( np, spec.interaction.coefficients ),
+                           spec.bubbles_in_air.c_liquid, spec.bubbles_in_air.c_liquid_gas,
+                           spec.bubbles_in_air.c_gas, _rest_density );
+        }
         _initial_fluid = particles.fluid_count();
         _solid_count = particles.solid_count();
         setup_image( particles );
@@ -338,7 +377,8 @@ class SceneRun
         }
         if ( _spec.output.csv )
             _csv.emplace( dir / "diagnostics.csv",
-                          diagnostics_columns( Dim, _fluid_names, _tracked_names ) );
+                          diagnostics_columns( Dim, _fluid_names, _tracked_names, _film_names,
+                                               !_emitters.empty() ) );
 
         ProgressDisplay progress( _out, mode );
         const double end = _spec.time.end;
@@ -346,6 +386,13 @@ class SceneRun
         const double eps = 1e-6 * std::min( interval, end );
         const double request = _spec.time.dt ? *_spec.time.dt : _spec.time.dt_max;
         StepReport report;
+        emit_particles(); // layers due at t = 0
+        if ( _film )
+        {
+            // The film needs neighbour rows before the first step; then it follows every step.
+            _solver.update_neighbours();
+            update_film();
+        }
         std::string failure = write_output( dir, 0.0, report );
         long long next = 1;
         auto target_of = [&]( long long k ) {
@@ -378,6 +425,10 @@ class SceneRun
                 failure = blow_up_reason( report );
             else if ( !std::isfinite( report.density_error ) || !std::isfinite( report.dt ) )
                 failure = "non-finite density error or time step reported by the solver";
+            if ( failure.empty() )
+                emit_particles();
+            if ( failure.empty() && _film )
+                update_film();
             if ( failure.empty() && _solver.time() >= target_time - eps )
             {
                 // Frames carry the nominal output time (float runs reach it to ~1e-9 s).
@@ -421,15 +472,81 @@ class SceneRun
     static Solver make_solver( const SceneSpec& spec )
     {
         std::vector<double> c = spec.interaction.coefficients;
-        const int phases = static_cast<int>( spec.phases.size() );
+        const std::size_t phases = spec.phases.size();
+        // Bubbles in air: the largest coefficient Eq. 24 can give between bubble phases, so the
+        // solver's pair-force time-step bound holds for every film fraction (bubbles_in_air.hpp).
+        const BubblesInAirSpec& air = spec.bubbles_in_air;
+        const double largest = std::max( air.c_liquid, std::max( air.c_liquid_gas, air.c_gas ) );
+        for ( const FilmBubbleSpec& a : air.bubbles )
+            for ( const FilmBubbleSpec& b : air.bubbles )
+                for ( int p : { a.surface_phase, a.interior_phase } )
+                    for ( int q : { b.surface_phase, b.interior_phase } )
+                        c[static_cast<std::size_t>( p ) * phases + static_cast<std::size_t>( q )] =
+                            largest;
         try
         {
             return Solver( pcisph_config<Dim, Scalar>( spec ), pcisph_phases( spec ),
-                           CoefficientMatrix( phases, c ) );
+                           CoefficientMatrix( static_cast<int>( phases ), c ) );
         }
         catch ( const std::invalid_argument& error )
         {
             throw SceneError( spec.source + ": the solver rejects the scene: " + error.what() );
+        }
+    }
+
+    //! Adds the emitters' layers due by now, as many as the capacity holds; says once when it
+    //! is full.
+    void emit_particles()
+    {
+        if ( _emitters.empty() )
+            return;
+        const double t = _solver.time();
+        std::vector<vec_type> x, v;
+        std::vector<int> phase;
+        for ( std::size_t e = 0; e < _emitters.size(); ++e )
+        {
+            std::vector<double> xe, ve;
+            const std::size_t n = _emitters[e].emit( t, xe, ve );
+            for ( std::size_t i = 0; i < n; ++i )
+            {
+                vec_type xi, vi;
+                for ( int d = 0; d < Dim; ++d )
+                {
+                    xi[d] = Scalar( xe[i * Dim + d] );
+                    vi[d] = Scalar( ve[i * Dim + d] );
+                }
+                x.push_back( xi );
+                v.push_back( vi );
+                phase.push_back( _spec.emitters[e].phase );
+            }
+        }
+        if ( x.empty() )
+            return;
+        const int added = _solver.add_fluid_particles( x, v, phase );
+        _emitted += added;
+        const long long missed = static_cast<long long>( x.size() ) - added;
+        if ( missed > 0 && _not_emitted == 0 )
+        {
+            _capacity_full_at = t;
+            if ( !_options.quiet )
+                _out << "pfsph_run: note: fluid capacity of " << _solver.fluid().capacity()
+                     << " particles full at t = " << t
+                     << " s: the emitters' particles that do not fit are left out (counted in "
+                        "diagnostics.csv not_emitted; raise fluid_capacity)\n";
+        }
+        _not_emitted += missed;
+    }
+
+    //! Relabels the bubbles in air and records how well their liquid volume is kept.
+    void update_film()
+    {
+        for ( const FilmBubbleState& b : _film->update( _solver ) )
+        {
+            if ( b.liquid_target > 0.0 )
+                _film_liquid_error =
+                    std::max( _film_liquid_error,
+                              std::fabs( b.liquid_volume - b.liquid_target ) / b.liquid_target );
+            _film_clamped += b.clamped ? 1 : 0;
         }
     }
 
@@ -543,6 +660,13 @@ class SceneRun
                                         in_body, _up, _spec.particle_spacing,
                                         static_cast<double>( _solver.support() ), v0, weight ) );
         }
+        row.emitted = _emitted;
+        row.not_emitted = _not_emitted;
+        if ( _film )
+            for ( const FilmBubbleState& b : _film->state() )
+                row.films.push_back( FilmColumns{ b.fraction,
+                                                  static_cast<double>( b.surface_particles ),
+                                                  b.liquid_volume, b.gas_volume } );
         bad = row.first_non_finite( Dim, _fluid_names );
         if ( !bad.empty() )
             return "non-finite diagnostic: " + bad;
@@ -556,7 +680,7 @@ class SceneRun
         if ( _spec.output.png )
             write_image( dir, s );
         if ( _csv )
-            _csv->write_row( diagnostics_values( Dim, row ) );
+            _csv->write_row( diagnostics_values( Dim, row, !_emitters.empty() ) );
         ++_frames;
         _last_frame_time = time;
         return "";
@@ -627,6 +751,8 @@ class SceneRun
             hi = i == 0 ? height : std::max( hi, height );
             speed = std::max( speed, std::sqrt( v2 ) );
         }
+        for ( const EmitterSpec& e : _spec.emitters )
+            speed = std::max( speed, e.geometry.speed );
         _speed_scale = std::max( speed, std::sqrt( 2.0 * g * ( hi - lo + dx ) ) );
     }
 
@@ -725,6 +851,18 @@ class SceneRun
         summary["end_time_s"] = _spec.time.end;
         summary["final_time_s"] = _solver.time();
         summary["image_speed_scale_m_per_s"] = _speed_scale;
+        if ( _film )
+            summary["bubbles_in_air"] = { { "max_liquid_volume_error", _film_liquid_error },
+                                          { "clamped_updates", _film_clamped } };
+        if ( !_emitters.empty() )
+        {
+            summary["emitters"] = { { "count", _emitters.size() },
+                                    { "capacity", _solver.fluid().capacity() },
+                                    { "emitted", _emitted },
+                                    { "not_emitted", _not_emitted } };
+            if ( _not_emitted > 0 )
+                summary["emitters"]["capacity_full_at_s"] = _capacity_full_at;
+        }
         summary["status"] = status;
         write_file_atomic( path, summary.dump( 2 ) + "\n" );
     }
@@ -739,7 +877,15 @@ class SceneRun
     std::vector<std::string> _fluid_names;   //!< their names
     std::vector<std::vector<char>> _tracked; //!< per tracked body: in_body[phase]
     std::vector<std::string> _tracked_names;
-    double _up[3] = { 0, 0, 0 }; //!< rise direction of the tracked bodies
+    double _up[3] = { 0, 0, 0 };              //!< rise direction of the tracked bodies
+    std::optional<FilmBubbles<Solver>> _film; //!< bubbles in air (only if the scene has them)
+    std::vector<std::string> _film_names;     //!< their surface phases
+    double _film_liquid_error = 0.0;          //!< max relative liquid volume error over the updates
+    long long _film_clamped = 0;              //!< updates of a bubble whose liquid did not fit
+    std::vector<Emitter> _emitters;
+    long long _emitted = 0;       //!< particles the emitters added
+    long long _not_emitted = 0;   //!< particles left out for want of capacity
+    double _capacity_full_at = 0; //!< when that first happened
     std::size_t _initial_fluid = 0;
     std::size_t _solid_count = 0;
     std::optional<VtkSeries> _series;

@@ -229,7 +229,7 @@ inline ParticleSet generate_particles( const SceneSpec& spec )
                 ++set.phase_counts[block.phase];
             } );
     }
-    if ( set.fluid_count() == 0 )
+    if ( set.fluid_count() == 0 && spec.emitters.empty() )
         throw SceneError( spec.source + ": field \"fluid_blocks\": no fluid particles (" +
                           std::to_string( set.fluid_removed ) +
                           " lattice points all lie under solid blocks)" );

@@ -221,8 +221,11 @@ inline void check_inside_domain( const SceneSpec& spec, const ObjectReader& bloc
 inline void read_fluid_blocks( SceneSpec& spec, const ObjectReader& root )
 {
     const nlohmann::json& blocks = root.array( "fluid_blocks" );
-    if ( blocks.empty() )
-        root.fail( "fluid_blocks", "no fluid particles: expected at least one fluid block" );
+    const bool emitters = root.has( "emitters" ) && root.get( "emitters", "" ).is_array() &&
+                          !root.get( "emitters", "" ).empty();
+    if ( blocks.empty() && !emitters )
+        root.fail( "fluid_blocks",
+                   "no fluid particles: expected at least one fluid block (or an emitter)" );
     for ( std::size_t b = 0; b < blocks.size(); ++b )
     {
         ObjectReader reader( blocks[b], "fluid_blocks[" + std::to_string( b ) + "]", root.source(),
@@ -493,6 +496,117 @@ inline void read_diagnostics( SceneSpec& spec, const ObjectReader& root )
     }
 }
 
+inline void read_bubbles_in_air( SceneSpec& spec, const ObjectReader& root )
+{
+    if ( !root.has( "bubbles_in_air" ) )
+        return;
+    ObjectReader reader( root.get( "bubbles_in_air", "an object" ), "bubbles_in_air", root.source(),
+                         { "coefficients", "bubbles" } );
+    BubblesInAirSpec& air = spec.bubbles_in_air;
+    air.enabled = true;
+    if ( spec.interaction.force == "none" )
+        root.fail( "bubbles_in_air",
+                   "the film of bubbles in air acts through the interaction force: expected "
+                   "interaction.force \"cosine\" | \"akinci\", got \"none\"" );
+    ObjectReader c(
+        reader.get( "coefficients",
+                    "an object { \"liquid\": c_ll, \"liquid_gas\": c_lg, \"gas\": c_gg }" ),
+        reader.child_path( "coefficients" ), root.source(), { "liquid", "liquid_gas", "gas" } );
+    air.c_liquid = c.number( "liquid", non_negative() );
+    air.c_liquid_gas = c.number( "liquid_gas", non_negative() );
+    air.c_gas = c.number( "gas", non_negative() );
+    const nlohmann::json& bubbles = reader.array( "bubbles" );
+    if ( bubbles.empty() )
+        reader.fail( "bubbles", "expected at least one bubble, got []" );
+    std::vector<int> owner( spec.phases.size(), -1 );
+    for ( std::size_t k = 0; k < bubbles.size(); ++k )
+    {
+        const std::string path = reader.child_path( "bubbles" ) + "[" + std::to_string( k ) + "]";
+        ObjectReader item( bubbles[k], path, root.source(),
+                           { "surface_phase", "interior_phase", "liquid_fraction" } );
+        FilmBubbleSpec bubble;
+        for ( const char* key : { "surface_phase", "interior_phase" } )
+        {
+            const int p = read_fluid_phase_name( spec, item.get( key, "the name of a fluid phase" ),
+                                                 item.child_path( key ), root.source() );
+            if ( owner[static_cast<std::size_t>( p )] >= 0 )
+                item.fail( key, "expected a phase of this bubble only, got \"" +
+                                    spec.phases[p].name + "\", which bubble " +
+                                    std::to_string( owner[static_cast<std::size_t>( p )] ) +
+                                    " uses already" );
+            owner[static_cast<std::size_t>( p )] = static_cast<int>( k );
+            ( std::string( key ) == "surface_phase" ? bubble.surface_phase
+                                                    : bubble.interior_phase ) = p;
+        }
+        if ( spec.phases[bubble.surface_phase].rest_density !=
+             spec.phases[bubble.interior_phase].rest_density )
+            item.fail( "interior_phase",
+                       "expected the rest density of surface_phase \"" +
+                           spec.phases[bubble.surface_phase].name + "\" = " +
+                           format_number( spec.phases[bubble.surface_phase].rest_density ) +
+                           " (particles move between the two), got " +
+                           format_number( spec.phases[bubble.interior_phase].rest_density ) );
+        bubble.liquid_fraction =
+            item.number( "liquid_fraction", interval( 0.0, 1.0, false, true ), 0.5 );
+        air.bubbles.push_back( bubble );
+    }
+    const std::size_t n = spec.phases.size();
+    for ( std::size_t a = 0; a < n; ++a )
+        for ( std::size_t b = a; b < n; ++b )
+            if ( owner[a] >= 0 && owner[b] >= 0 && spec.interaction.coefficients[a * n + b] != 0.0 )
+                throw_field_error( root.source(),
+                                   "interaction.coefficients." + spec.phases[a].name + "-" +
+                                       spec.phases[b].name,
+                                   "expected no coefficient between two bubble phases "
+                                   "(bubbles_in_air sets them from Eq. 24), got " +
+                                       format_number( spec.interaction.coefficients[a * n + b] ) );
+}
+
+inline void read_emitters( SceneSpec& spec, const ObjectReader& root )
+{
+    if ( root.has( "emitters" ) )
+    {
+        const nlohmann::json& emitters = root.array( "emitters" );
+        for ( std::size_t e = 0; e < emitters.size(); ++e )
+        {
+            ObjectReader reader(
+                emitters[e], "emitters[" + std::to_string( e ) + "]", root.source(),
+                { "phase", "position", "direction", "speed", "radius", "start", "stop" } );
+            EmitterSpec emitter;
+            emitter.phase = read_phase( spec, reader, true );
+            EmitterGeometry& g = emitter.geometry;
+            g.position = reader.vector( "position", spec.dim );
+            for ( int d = 0; d < spec.dim; ++d )
+                if ( g.position[d] < spec.domain.min[d] || g.position[d] > spec.domain.max[d] )
+                    throw_field_error( root.source(),
+                                       reader.child_path( "position" ) + "[" + std::to_string( d ) +
+                                           "]",
+                                       "expected a point inside the domain [" +
+                                           format_number( spec.domain.min[d] ) + ", " +
+                                           format_number( spec.domain.max[d] ) + "], got " +
+                                           format_number( g.position[d] ) );
+            g.direction = reader.vector( "direction", spec.dim );
+            double norm = 0.0;
+            for ( double c : g.direction )
+                norm += c * c;
+            if ( !( norm > 0.0 ) )
+                reader.fail( "direction", "expected a non-zero vector, got zeros" );
+            g.speed = reader.number( "speed", positive() );
+            g.radius = reader.number( "radius", positive() );
+            g.start = reader.number( "start", non_negative(), 0.0 );
+            NumberRule rule = non_negative();
+            rule.expected = "a number >= start = " + format_number( g.start );
+            g.stop = reader.number( "stop", rule, std::max( g.start, spec.time.end ) );
+            if ( g.stop < g.start )
+                reader.fail( "stop", "expected a number >= start = " + format_number( g.start ) +
+                                         ", got " + format_number( g.stop ) );
+            spec.emitters.push_back( emitter );
+        }
+    }
+    if ( root.has( "fluid_capacity" ) )
+        spec.fluid_capacity = root.integer( "fluid_capacity", 1, 2147483647, 1 );
+}
+
 } // namespace scene
 
 //! Validates a parsed scene document; `source_name` (a file name) prefixes every message.
@@ -500,10 +614,13 @@ inline SceneSpec parse_scene( const nlohmann::json& document, const std::string&
 {
     using namespace scene;
     ObjectReader root( document, "", source_name,
-                       { "name", "description", "dim", "scalar", "domain", "particle_spacing",
-                         "kernel", "support_factor", "gravity", "time", "solver", "viscosity",
-                         "interaction", "phases", "fluid_blocks", "solid_blocks", "output",
-                         "diagnostics" } );
+                       { "name",           "description",    "dim",
+                         "scalar",         "domain",         "particle_spacing",
+                         "kernel",         "support_factor", "gravity",
+                         "time",           "solver",         "viscosity",
+                         "interaction",    "phases",         "fluid_blocks",
+                         "solid_blocks",   "output",         "diagnostics",
+                         "bubbles_in_air", "emitters",       "fluid_capacity" } );
     SceneSpec spec;
     spec.source = source_name;
     spec.name = root.string( "name" );
@@ -526,6 +643,8 @@ inline SceneSpec parse_scene( const nlohmann::json& document, const std::string&
     read_solid_blocks( spec, root );
     read_output( spec, root );
     read_diagnostics( spec, root );
+    read_bubbles_in_air( spec, root );
+    read_emitters( spec, root );
     return spec;
 }
 

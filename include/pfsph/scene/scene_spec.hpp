@@ -13,6 +13,8 @@
 //! - `h = support_factor * particle_spacing` is the SPH support radius (the symbol `h` of the
 //!   whole library), and `k * h` the enlarged radius of the interaction force.
 
+#include "pfsph/scene/emitter.hpp"
+
 #include <cstddef>
 #include <optional>
 #include <stdexcept>
@@ -149,6 +151,44 @@ struct DiagnosticsSpec
     std::vector<TrackSpec> track;
 };
 
+//! One bubble in air (Section 4.2.2): two fluid phases of one rest density.
+struct FilmBubbleSpec
+{
+    int surface_phase = -1;       //!< its outer layer, liquid film fraction a (Eq. 24)
+    int interior_phase = -1;      //!< its gas interior
+    double liquid_fraction = 0.5; //!< a at the start, in (0, 1]: fixes the liquid volume
+};
+
+//! Bubbles in air (paper Section 4.2.2, Eq. 24; pfsph::FilmBubbles): each step the runner
+//! relabels every bubble's surface and sets the coefficients between bubble phases from Eq. 24
+//! with the uniform film fraction that conserves its liquid volume. Scene file:
+//! `"bubbles_in_air": { "coefficients": { "liquid": c_ll, "liquid_gas": c_lg, "gas": c_gg },
+//! "bubbles": [ { "surface_phase": "film_a", "interior_phase": "gas_a", "liquid_fraction":
+//! 0.5 } ] }`. Needs an interaction force; `interaction.coefficients` must not name pairs of
+//! bubble phases (Eq. 24 sets them). diagnostics.csv gets, per bubble, `film_S_fraction`,
+//! `film_S_surface_count`, `film_S_liquid_volume`, `film_S_gas_volume` (S its surface phase).
+struct BubblesInAirSpec
+{
+    bool enabled = false;
+    double c_liquid = 0.0;     //!< c_ll, >= 0
+    double c_liquid_gas = 0.0; //!< c_lg, >= 0
+    double c_gas = 0.0;        //!< c_gg, >= 0
+    std::vector<FilmBubbleSpec> bubbles;
+};
+
+//! A nozzle that adds fluid particles at run time (pfsph::Emitter, emitter.hpp). Scene file:
+//! `"emitters": [ { "phase": "liquid", "position": [...], "direction": [...], "speed": 0.5,
+//! "radius": 0.002, "start": 0.0, "stop": 0.1 } ]` (start default 0, stop default time.end),
+//! with room reserved by the top-level `"fluid_capacity"` (default: the initial fluid plus
+//! every layer the emitters will emit by time.end). When the capacity is full the runner adds
+//! what fits, says so once, and reports the particles left out (summary.json `emitters`;
+//! diagnostics.csv `emitted`, `not_emitted`).
+struct EmitterSpec
+{
+    int phase = -1;           //!< a fluid phase
+    EmitterGeometry geometry; //!< position inside the domain, direction, speed, radius, times
+};
+
 //! What the runner writes, and where.
 struct OutputSpec
 {
@@ -182,6 +222,9 @@ struct SceneSpec
     std::vector<SolidBlockSpec> solid_blocks;
     OutputSpec output;
     DiagnosticsSpec diagnostics;
+    BubblesInAirSpec bubbles_in_air;
+    std::vector<EmitterSpec> emitters;
+    long long fluid_capacity = 0; //!< room for fluid particles; 0: automatic (see EmitterSpec)
 
     //! SPH support radius `h = support_factor * particle_spacing`.
     double support_radius() const { return support_factor * particle_spacing; }

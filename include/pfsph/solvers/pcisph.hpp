@@ -268,13 +268,20 @@ class PcisphSolver
     }
 
     //! Loads particles (host arrays). Solids are sorted once and get their volumes V_b.
-    //! Throws if a phase id is out of range or of the wrong kind.
+    //! `fluid_capacity` (>= the fluid count; 0: the fluid count) reserves room for fluid
+    //! particles added later (add_fluid_particles, e.g. by an emitter). Throws if a phase id is
+    //! out of range or of the wrong kind.
     void set_particles( const std::vector<vec_type>& fluid_x, const std::vector<vec_type>& fluid_v,
                         const std::vector<int>& fluid_phase,
                         const std::vector<vec_type>& solid_x = {},
-                        const std::vector<int>& solid_phase = {} )
+                        const std::vector<int>& solid_phase = {}, int fluid_capacity = 0 )
     {
         const int nf = static_cast<int>( fluid_x.size() );
+        if ( fluid_capacity != 0 && fluid_capacity < nf )
+            throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: fluid_capacity " +
+                                         std::to_string( fluid_capacity ) + " below the " +
+                                         std::to_string( nf ) + " fluid particles" );
+        const int capacity = std::max( nf, fluid_capacity );
         const int ns = static_cast<int>( solid_x.size() );
         if ( fluid_v.size() != fluid_x.size() || fluid_phase.size() != fluid_x.size() )
             throw std::invalid_argument(
@@ -327,8 +334,9 @@ class PcisphSolver
         _solid_bins = CellBinning<Dim, Scalar, execution_space>(
             GridGeometry<Dim, Scalar>::make( lo, hi, _H, reach ) );
 
-        _fluid = fluid_type( nf, "pfsph::fluid" );
-        _fluid_buffer = fluid_type( nf, "pfsph::fluid_buffer" );
+        _fluid = fluid_type( capacity, "pfsph::fluid" );
+        _fluid_buffer = fluid_type( capacity, "pfsph::fluid_buffer" );
+        _fluid.count = _fluid_buffer.count = nf;
         {
             auto x = Kokkos::create_mirror_view( _fluid.x );
             auto v = Kokkos::create_mirror_view( _fluid.v );
@@ -344,14 +352,14 @@ class PcisphSolver
             Kokkos::deep_copy( _fluid.phase, ph );
             Kokkos::deep_copy( _fluid.density, Scalar( 1 ) );
         }
-        _x_pred = vector_view( "pfsph::PcisphSolver::x_pred", nf );
-        _a_other = vector_view( "pfsph::PcisphSolver::a_other", nf );
-        _a_int = vector_view( "pfsph::PcisphSolver::a_int", nf );
-        _diagonal = scalar_view( "pfsph::PcisphSolver::diagonal", nf );
+        _x_pred = vector_view( "pfsph::PcisphSolver::x_pred", capacity );
+        _a_other = vector_view( "pfsph::PcisphSolver::a_other", capacity );
+        _a_int = vector_view( "pfsph::PcisphSolver::a_int", capacity );
+        _diagonal = scalar_view( "pfsph::PcisphSolver::diagonal", capacity );
         if ( _config.local_gradient_normalisation )
-            _inv_gamma_i = scalar_view( "pfsph::PcisphSolver::inv_gamma_i", nf );
+            _inv_gamma_i = scalar_view( "pfsph::PcisphSolver::inv_gamma_i", capacity );
         if ( Filter::enabled )
-            _filter = matrix_view( "pfsph::PcisphSolver::filter", nf );
+            _filter = matrix_view( "pfsph::PcisphSolver::filter", capacity );
 
         solid_type unsorted( ns, "pfsph::solid_unsorted" );
         {
@@ -381,6 +389,62 @@ class PcisphSolver
         _max_acceleration = 0;
         _removed_total = 0;
         measure_motion();
+    }
+
+    //! Appends fluid particles (host arrays) behind the current ones, at rest density and
+    //! zero pressure, as many as the capacity reserved by set_particles leaves room for; returns
+    //! how many were added (the first ones). Used between steps (the next step sorts them in).
+    //! Throws if the arrays differ in length, a value is not finite or a phase is not a fluid.
+    int add_fluid_particles( const std::vector<vec_type>& x, const std::vector<vec_type>& v,
+                             const std::vector<int>& phase )
+    {
+        if ( v.size() != x.size() || phase.size() != x.size() )
+            throw std::invalid_argument(
+                "pfsph::PcisphSolver::add_fluid_particles: arrays differ in length" );
+        const int np = static_cast<int>( _phases.size() );
+        for ( std::size_t i = 0; i < x.size(); ++i )
+        {
+            bool finite = true;
+            for ( int d = 0; d < Dim; ++d )
+                finite = finite && std::isfinite( double( x[i][d] ) ) &&
+                         std::isfinite( double( v[i][d] ) );
+            if ( !finite )
+                throw std::invalid_argument( "pfsph::PcisphSolver::add_fluid_particles: particle " +
+                                             std::to_string( i ) +
+                                             " has a non-finite position or velocity" );
+            if ( phase[i] < 0 || phase[i] >= np || !_phases[phase[i]].fluid )
+                throw std::invalid_argument( "pfsph::PcisphSolver::add_fluid_particles: particle " +
+                                             std::to_string( i ) + " has phase id " +
+                                             std::to_string( phase[i] ) +
+                                             ", which is not a fluid phase" );
+        }
+        const int first = _fluid.count;
+        const int m = std::min( static_cast<int>( x.size() ), _fluid.capacity() - first );
+        if ( m <= 0 )
+            return 0;
+        const auto range = Kokkos::make_pair( first, first + m );
+        auto xs = Kokkos::subview( _fluid.x, range );
+        auto vs = Kokkos::subview( _fluid.v, range );
+        auto ps = Kokkos::subview( _fluid.phase, range );
+        auto xh = Kokkos::create_mirror_view( xs );
+        auto vh = Kokkos::create_mirror_view( vs );
+        auto ph = Kokkos::create_mirror_view( ps );
+        for ( int i = 0; i < m; ++i )
+        {
+            xh( i ) = x[i];
+            vh( i ) = v[i];
+            ph( i ) = phase[i];
+        }
+        Kokkos::deep_copy( xs, xh );
+        Kokkos::deep_copy( vs, vh );
+        Kokkos::deep_copy( ps, ph );
+        Kokkos::deep_copy( Kokkos::subview( _fluid.density, range ), Scalar( 1 ) );
+        Kokkos::deep_copy( Kokkos::subview( _fluid.p, range ), Scalar( 0 ) );
+        for ( const vector_view& a : { _fluid.a_pressure, _a_other, _a_int } )
+            Kokkos::deep_copy( Kokkos::subview( a, range ), vec_type::zero() );
+        _fluid.count = _fluid_buffer.count = first + m;
+        measure_motion(); // the new particles' speed bounds the next step
+        return m;
     }
 
     //! One step with the largest stable time step (CFL, viscous and force limits, dt_max).

@@ -1,0 +1,144 @@
+#pragma once
+
+//! \file emitter.hpp
+//! A particle emitter (host only): a nozzle that injects fluid particles at run time, layer by
+//! layer, into the capacity a solver reserved (PcisphSolver::set_particles' fluid_capacity,
+//! add_fluid_particles). Used by the runner for the scene's `emitters` (scene_spec.hpp) and
+//! usable on its own.
+//!
+//! Geometry: the nozzle sits at `position` and shoots along the unit `direction` at `speed`.
+//! Its cross-section is a line (2D) or a disc (3D) of half-width / radius `radius` normal to the
+//! direction, filled with a square lattice of spacing dx: `m = max(1, round(2 radius / dx))`
+//! points per axis at offsets `(j - (m - 1) / 2) dx` (3D: those within `radius` of the axis,
+//! the centre at least). Rate: one layer per `dx / speed` seconds, so the jet leaves with the
+//! lattice spacing along the direction too; layer k is due at `start + k dx / speed` for
+//! `start + k dx / speed <= stop`, and placed where it would be had it left the nozzle on time:
+//! `position + direction (speed (t - start) - k dx)`, with velocity `speed direction`.
+//! Predicted count by time t: `per_layer() * layers_due( t )`.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace pfsph
+{
+
+//! One nozzle. `dim` components in every vector.
+struct EmitterGeometry
+{
+    std::vector<double> position;  //!< nozzle centre
+    std::vector<double> direction; //!< unit vector (normalised by the constructor)
+    double speed = 0.0;            //!< m/s, > 0
+    double radius = 0.0;           //!< half-width (2D) / radius (3D) of the cross-section, > 0
+    double start = 0.0;            //!< first layer at this time, s
+    double stop = 0.0;             //!< no layer after this time, s (>= start)
+};
+
+class Emitter
+{
+  public:
+    //! Throws std::invalid_argument for a bad geometry (the scene loader checks it before).
+    Emitter( int dim, double dx, EmitterGeometry geometry )
+        : _dim( dim ), _dx( dx ), _g( std::move( geometry ) )
+    {
+        if ( ( dim != 2 && dim != 3 ) || static_cast<int>( _g.position.size() ) != dim ||
+             static_cast<int>( _g.direction.size() ) != dim )
+            throw std::invalid_argument( "pfsph::Emitter: vectors need dim components" );
+        double norm = 0.0;
+        for ( double c : _g.direction )
+            norm += c * c;
+        norm = std::sqrt( norm );
+        if ( !( norm > 0.0 ) || !( _g.speed > 0.0 ) || !( _g.radius > 0.0 ) || !( dx > 0.0 ) ||
+             !( _g.stop >= _g.start ) )
+            throw std::invalid_argument( "pfsph::Emitter: need a non-zero direction, speed > 0, "
+                                         "radius > 0, dx > 0 and stop >= start" );
+        for ( double& c : _g.direction )
+            c /= norm;
+        // an orthonormal basis of the cross-section
+        const std::vector<double>& d = _g.direction;
+        std::vector<std::vector<double>> basis;
+        if ( dim == 2 )
+            basis.push_back( { -d[1], d[0] } );
+        else
+        {
+            // e1 = d x (the axis least aligned with d), e2 = d x e1
+            int axis = 0;
+            for ( int a = 1; a < 3; ++a )
+                axis = std::fabs( d[a] ) < std::fabs( d[axis] ) ? a : axis;
+            double u[3] = { 0, 0, 0 };
+            u[axis] = 1.0;
+            std::vector<double> e1 = { d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2],
+                                       d[0] * u[1] - d[1] * u[0] };
+            const double n1 = std::sqrt( e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2] );
+            for ( double& c : e1 )
+                c /= n1;
+            basis.push_back( e1 );
+            basis.push_back( { d[1] * e1[2] - d[2] * e1[1], d[2] * e1[0] - d[0] * e1[2],
+                               d[0] * e1[1] - d[1] * e1[0] } );
+        }
+        const int m = std::max( 1, static_cast<int>( std::lround( 2.0 * _g.radius / dx ) ) );
+        auto offset = [&]( int j ) { return ( j - 0.5 * ( m - 1 ) ) * dx; };
+        for ( int j = 0; j < m; ++j )
+            for ( int i = 0; i < ( dim == 3 ? m : 1 ); ++i )
+            {
+                const double s = offset( j ), t = dim == 3 ? offset( i ) : 0.0;
+                if ( dim == 3 && s * s + t * t > _g.radius * _g.radius * ( 1.0 + 1e-12 ) )
+                    continue;
+                for ( int c = 0; c < dim; ++c )
+                    _section.push_back( s * basis[0][c] + ( dim == 3 ? t * basis[1][c] : 0.0 ) );
+            }
+        if ( _section.empty() ) // a 3D disc narrower than the lattice: its centre
+            _section.assign( static_cast<std::size_t>( dim ), 0.0 );
+    }
+
+    const EmitterGeometry& geometry() const { return _g; }
+    //! Particles per layer.
+    std::size_t per_layer() const { return _section.size() / static_cast<std::size_t>( _dim ); }
+    //! Layers due by time `t` (0 before start).
+    long long layers_due( double t ) const
+    {
+        if ( t < _g.start )
+            return 0;
+        const double travelled = _g.speed * ( std::min( t, _g.stop ) - _g.start );
+        // a layer due exactly at t counts, in spite of round-off in t
+        return static_cast<long long>( std::floor( travelled / _dx + 1e-9 ) ) + 1;
+    }
+    //! Layers handed out so far.
+    long long layers_emitted() const { return _emitted; }
+
+    //! Appends the particles of the layers due by time `t` and not handed out yet to `x` and
+    //! `v` (`dim` values each per particle); returns how many particles it appended.
+    std::size_t emit( double t, std::vector<double>& x, std::vector<double>& v )
+    {
+        const long long due = layers_due( t );
+        std::size_t added = 0;
+        for ( ; _emitted < due; ++_emitted )
+        {
+            const double along =
+                _g.speed * ( t - _g.start ) - static_cast<double>( _emitted ) * _dx;
+            for ( std::size_t p = 0; p < per_layer(); ++p )
+            {
+                for ( int c = 0; c < _dim; ++c )
+                {
+                    x.push_back( _g.position[c] + _section[p * _dim + c] +
+                                 along * _g.direction[c] );
+                    v.push_back( _g.speed * _g.direction[c] );
+                }
+                ++added;
+            }
+        }
+        return added;
+    }
+
+  private:
+    int _dim;
+    double _dx;
+    EmitterGeometry _g;
+    std::vector<double> _section; //!< cross-section offsets, dim each
+    long long _emitted = 0;
+};
+
+} // namespace pfsph
