@@ -545,66 +545,11 @@ int clusters( const std::vector<Vec<Dim, Scalar>>& x, const std::vector<int>& ph
 }
 
 //! Area and perimeter of {c > 0.5} of a field sampled on an nx x ny grid of spacing `cell`
-//! (marching squares with linear interpolation on the cell edges).
+//! (marching squares: the library's contour of the runner's tracked bodies, shape_metrics.hpp).
 inline void contour_area_perimeter( const std::vector<double>& c, int nx, int ny, double cell,
                                     double& area, double& perimeter )
 {
-    area = perimeter = 0;
-    auto at = [&]( int i, int j ) { return c[std::size_t( j ) * nx + i]; };
-    for ( int j = 0; j + 1 < ny; ++j )
-        for ( int i = 0; i + 1 < nx; ++i )
-        {
-            // corners counter-clockwise: (i,j) (i+1,j) (i+1,j+1) (i,j+1)
-            const double v[4] = { at( i, j ), at( i + 1, j ), at( i + 1, j + 1 ), at( i, j + 1 ) };
-            const double px[4] = { 0, 1, 1, 0 }, py[4] = { 0, 0, 1, 1 };
-            double poly[8][2];
-            int np = 0;
-            double cross[4][2];
-            int nc = 0;
-            for ( int k = 0; k < 4; ++k )
-            {
-                const int l = ( k + 1 ) % 4;
-                if ( v[k] > 0.5 )
-                {
-                    poly[np][0] = px[k];
-                    poly[np][1] = py[k];
-                    ++np;
-                }
-                if ( ( v[k] > 0.5 ) != ( v[l] > 0.5 ) )
-                {
-                    const double t = ( 0.5 - v[k] ) / ( v[l] - v[k] );
-                    const double q[2] = { px[k] + t * ( px[l] - px[k] ),
-                                          py[k] + t * ( py[l] - py[k] ) };
-                    poly[np][0] = cross[nc][0] = q[0];
-                    poly[np][1] = cross[nc][1] = q[1];
-                    ++np;
-                    ++nc;
-                }
-            }
-            double a = 0;
-            for ( int k = 0; k < np; ++k )
-            {
-                const int l = ( k + 1 ) % np;
-                a += poly[k][0] * poly[l][1] - poly[l][0] * poly[k][1];
-            }
-            area += 0.5 * std::fabs( a ) * cell * cell;
-            auto seg = [&]( int p, int q ) {
-                return std::hypot( cross[p][0] - cross[q][0], cross[p][1] - cross[q][1] ) * cell;
-            };
-            if ( nc == 2 )
-                perimeter += seg( 0, 1 );
-            else if ( nc == 4 )
-            {
-                // saddle: the centre value decides which corners connect
-                const double centre = 0.25 * ( v[0] + v[1] + v[2] + v[3] );
-                const bool joined = ( centre > 0.5 ) == ( v[0] > 0.5 );
-                // crossings lie on edges 0-1, 1-2, 2-3, 3-0 in order
-                if ( joined )
-                    perimeter += seg( 0, 1 ) + seg( 2, 3 );
-                else
-                    perimeter += seg( 0, 3 ) + seg( 1, 2 );
-            }
-        }
+    pfsph::io::impl::contour_2d( c, nx, ny, cell, area, perimeter );
 }
 } // namespace impl
 
