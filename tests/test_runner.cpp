@@ -760,6 +760,39 @@ TEST( Runner, BubblesInAirKeepTheirLiquidVolume )
     EXPECT_EQ( summary["bubbles_in_air"]["clamped_updates"], 0 );
 }
 
+// Gas emitted into a bubble's interior phase while the film is relabelled every step (the
+// relabelling works on the rows of the step, before the emitters add particles): the run
+// finishes, the bubble's particle count grows by what the emitter added, its liquid volume
+// stays.
+TEST( Runner, BubblesInAirWithAnEmitter )
+{
+    const fs::path dir = scratch( "air_emitter" );
+    json scene = collide_scene();
+    scene["emitters"] = json::parse( R"([ { "phase": "gas_a", "position": [-0.0013, 0.0025],
+        "direction": [0.0, -1.0], "speed": 0.2, "radius": 0.0002, "stop": 0.002 } ])" );
+    RunnerOptions options;
+    options.end = 0.004;
+    options.quiet = true;
+    const RunResult result = run( dir, scene, dir / "out", options );
+    ASSERT_EQ( result.code, pfsph::io::exit_done ) << result.messages;
+    std::string header;
+    const auto rows = csv_rows( dir / "out" / "diagnostics.csv", header );
+    ASSERT_EQ( rows.size(), 5u );
+    const std::size_t emitted = rows[0].size() - 2, film = emitted - 8;
+    // 4 particles a layer, a layer every dx / U = 0.5 ms until 2 ms: 5 layers
+    EXPECT_EQ( rows.back()[emitted], 20.0 );
+    EXPECT_EQ( rows.back()[emitted + 1], 0.0 );
+    const double v0 = rows[0][9] / rows[0][8];
+    for ( const auto& row : rows )
+    {
+        SCOPED_TRACE( "t = " + std::to_string( row[0] ) );
+        const double bubble_a = row[8] + row[18]; // film_a_count + gas_a_count
+        EXPECT_NEAR( bubble_a, rows[0][8] + rows[0][18] + row[emitted] - rows[0][emitted], 0.0 );
+        EXPECT_NEAR( row[film + 2], rows[0][film + 2], 1e-10 * rows[0][film + 2] );
+        EXPECT_NEAR( row[film + 2] + row[film + 3], bubble_a * v0, 1e-10 * bubble_a * v0 );
+    }
+}
+
 // ---- emitters --------------------------------------------------------------------------------
 
 //! The tiny tank without gravity and without fluid blocks, a nozzle at (0.05, 0.1) shooting

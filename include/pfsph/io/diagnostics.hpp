@@ -33,7 +33,8 @@
 //!   NaN for a body without particles (clusters 0);
 //! - per bubble in air (the scene's `bubbles_in_air.bubbles`, S its surface phase):
 //!   `film_S_fraction` (a), `film_S_surface_count` (N_s), `film_S_liquid_volume` (a N_s V0) and
-//!   `film_S_gas_volume` (N V0 - a N_s V0) (models/bubbles_in_air.hpp);
+//!   `film_S_gas_volume` (N V0 - a N_s V0; N includes particles an emitter added since the
+//!   last relabelling) (models/bubbles_in_air.hpp);
 //! - with emitters: `emitted` (particles added so far) and `not_emitted` (left out because the
 //!   fluid capacity was full).
 

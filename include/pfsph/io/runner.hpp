@@ -425,10 +425,12 @@ class SceneRun
                 failure = blow_up_reason( report );
             else if ( !std::isfinite( report.density_error ) || !std::isfinite( report.dt ) )
                 failure = "non-finite density error or time step reported by the solver";
-            if ( failure.empty() )
-                emit_particles();
+            // The film first: it needs the neighbour rows of this step, which cover the
+            // particles before the emitters add theirs (labelled at the next update).
             if ( failure.empty() && _film )
                 update_film();
+            if ( failure.empty() )
+                emit_particles();
             if ( failure.empty() && _solver.time() >= target_time - eps )
             {
                 // Frames carry the nominal output time (float runs reach it to ~1e-9 s).
@@ -524,6 +526,10 @@ class SceneRun
             return;
         const int added = _solver.add_fluid_particles( x, v, phase );
         _emitted += added;
+        if ( _film )
+            for ( int i = 0; i < added; ++i )
+                _film->note_added( phase[static_cast<std::size_t>( i )], 1,
+                                   static_cast<double>( _solver.rest_volume() ) );
         const long long missed = static_cast<long long>( x.size() ) - added;
         if ( missed > 0 && _not_emitted == 0 )
         {

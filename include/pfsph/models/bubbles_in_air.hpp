@@ -132,6 +132,7 @@ class FilmBubbles
         Kokkos::deep_copy( _to_interior, ti );
         Kokkos::deep_copy( _to_surface, ts );
         Kokkos::deep_copy( _bubble_of, bo );
+        _owner = owner;
         _counts = labels_view( "pfsph::FilmBubbles::counts", 2 * _bubbles.size() );
         _detect.same_phase = true;
         _detect.layers = 1;
@@ -203,6 +204,21 @@ class FilmBubbles
         return _state;
     }
 
+    //! Counts `n` particles of `phase` added to the solver since the last update (an emitter):
+    //! a bubble's particles and gas volume include them at once; they are labelled at the next
+    //! update.
+    void note_added( int phase, int n, double rest_volume )
+    {
+        if ( phase < 0 || phase >= static_cast<int>( _owner.size() ) || _state.empty() )
+            return;
+        const int k = _owner[static_cast<std::size_t>( phase )];
+        if ( k < 0 )
+            return;
+        FilmBubbleState& s = _state[static_cast<std::size_t>( k )];
+        s.particles += n;
+        s.gas_volume = s.particles * rest_volume - s.liquid_volume;
+    }
+
     const std::vector<FilmBubble>& bubbles() const { return _bubbles; }
     const std::vector<FilmBubbleState>& state() const { return _state; }
     //! The layer labels of the last update (1: surface of its bubble), fluid().count entries.
@@ -253,6 +269,7 @@ class FilmBubbles
     labels_view _layer, _scratch;
     SurfaceDetectionConfig<scalar_type> _detect;
     std::vector<FilmBubbleState> _state;
+    std::vector<int> _owner; //!< bubble of each phase, -1 for others (host)
 };
 
 } // namespace pfsph
