@@ -1,7 +1,9 @@
 //! Tests of the scene runner (pfsph/io/runner.hpp), in-process: bad scenes write nothing, a tiny
 //! 2D scene writes every output, a blow-up stops with exit code 2 and keeps only good frames,
-//! foreign directories are never replaced, an interrupt leaves the old output as it was.
-//! Only the 2D double cubic-spline solver without a force is instantiated here (compile time).
+//! foreign directories are never replaced, an interrupt leaves the old output as it was;
+//! tracked bodies (shape metrics in 2D and 3D from host arrays), bubbles in air and emitters.
+//! Only 2D double cubic-spline solvers are instantiated here, without a force and with the
+//! cosine force (bubbles in air need one), to keep the compile time down.
 
 #include "pfsph/io/base64.hpp"
 #include "pfsph/io/diagnostics.hpp"
