@@ -38,7 +38,11 @@ writes into DIR (default: the scene's output.directory, else out/<name>):
                                         view, if the scene's output.png is true)
   diagnostics.csv                       time, step, dt, kinetic energy, max density error,
                                         PCISPH iterations, per-phase count, volume, centre of
-                                        mass, mean velocity, bounding box
+                                        mass, mean velocity, bounding box; contact lengths
+                                        between fluids; per tracked body (diagnostics.track)
+                                        centre, rise velocity, circularity / sphericity,
+                                        clusters; per bubble in air its film fraction, liquid
+                                        and gas volume; emitted particles
   summary.json                          particles, steps, wall time, ms/step, status
   blowup.txt                            only if the run blew up (exit code 2)
 

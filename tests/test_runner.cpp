@@ -842,7 +842,9 @@ TEST( Runner, EmitterAddsThePredictedLayersAtTheSetVelocity )
         EXPECT_NEAR( row[15], 0.1 - 1.5 * dx, 1e-9 ); // bbox_min_y: 4 points round y = 0.1
         EXPECT_NEAR( row[17], 0.1 + 1.5 * dx, 1e-9 );
         if ( t <= 0.08 )
+        {
             EXPECT_LT( row[14], 0.05 + dx ); // bbox_min_x: the latest layer near the nozzle
+        }
         EXPECT_NEAR( row[16], 0.05 + speed * t, 1e-6 ); // bbox_max_x: the first layer
     }
     EXPECT_EQ( rows.back()[8], 4.0 * 9 );
