@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Runs the GPU measurements of docs/GPU.md from a directory of CUDA binaries (the test programs,
+# dam_break, feature_cost; optionally older dam_break builds named dam_break_* for a version
+# comparison) and writes logs and JSON results to OUT.
+#
+# Usage: bash scripts/gpu_run.sh BIN_DIR OUT
+# Environment: PFSPH_PARTS (comma list of head, compare, tests, variants, validation; default
+# all but compare), PFSPH_TEST_TIMEOUT / PFSPH_BENCH_TIMEOUT (seconds per program, default
+# 120 / 150), PFSPH_SOURCE_DIR (the repository, for tests that read scenes; default this one).
+set -uo pipefail
+bin=$(cd "${1:?usage: gpu_run.sh BIN_DIR OUT}" && pwd)
+out=$(mkdir -p "${2:?usage: gpu_run.sh BIN_DIR OUT}" && cd "$2" && pwd)
+export PFSPH_SOURCE_DIR=${PFSPH_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)}
+parts=${PFSPH_PARTS:-head,tests,variants,validation}
+nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv |
+    tee "$out/gpu.txt"
+cd "$bin"
+B=./dam_break
+run() {
+    echo "+ $*" | tee -a "$out/bench.log"
+    timeout "${PFSPH_BENCH_TIMEOUT:-150}" "$@" >> "$out/bench.log" 2>&1
+    echo "rc=$?"
+}
+size3=(--dim 3 --scalar float --steps 20 --warmup 5)
+if [[ $parts == *head* ]]; then
+    run $B "${size3[@]}" --model full --sizes 1e5,1e6,4e6 --kernels --out "$out/full.json"
+fi
+if [[ $parts == *compare* ]]; then
+    # The same benchmark with each binary, alternating, twice (prediction against outcome).
+    for k in 1 2; do
+        for b in dam_break_* dam_break; do
+            [ -x "$b" ] && run "./$b" "${size3[@]}" --model full --sizes 1e5,1e6 \
+                --out "$out/cmp_${b}_$k.json"
+        done
+    done
+fi
+if [[ $parts == *tests* ]]; then
+    for t in test_*; do
+        [ -x "$t" ] || continue
+        start=$(date +%s%N)
+        timeout "${PFSPH_TEST_TIMEOUT:-120}" "./$t" --gtest_brief=1 > "$out/tests.log.$t" 2>&1
+        rc=$?
+        ms=$(( ( $(date +%s%N) - start ) / 1000000 ))
+        printf '%-26s rc=%d %7d ms %s\n' "$t" $rc $ms \
+            "$(grep -E '^\[  (PASSED|FAILED)' "$out/tests.log.$t" | tr '\n' ' ')"
+    done | tee "$out/tests.txt"
+    grep -h -B2 -A12 "FAILED\|Failure" "$out"/tests.log.* 2>/dev/null | head -60
+    cat "$out"/tests.log.* > "$out/tests_all.log" 2>/dev/null
+    rm -f "$out"/tests.log.*
+fi
+if [[ $parts == *variants* ]]; then
+    run $B "${size3[@]}" --model full --evaluation once_per_step --sizes 1e6 --out "$out/full_once.json"
+    run $B "${size3[@]}" --model base --sizes 1e6 --out "$out/base.json"
+    run $B "${size3[@]}" --model full --grid-reach 1 --sizes 1e6 --out "$out/reach1.json"
+    # the particle counts of the paper's Table 1
+    run $B "${size3[@]}" --model full --sizes 9000,180000,232000,295000 --out "$out/table1.json"
+    run $B --dim 3 --scalar double --steps 20 --warmup 5 --model full --sizes 1e5,1e6 \
+        --out "$out/full_double.json"
+fi
+if [[ $parts == *validation* ]]; then
+    # Speed against error: the dam-break front (2D) and the Laplace drop, float and double.
+    for s in float double; do
+        run $B --dim 2 --scalar $s --model base --accuracy --t-end 3 --sizes 5e3,2e4 \
+            --out "$out/accuracy_$s.json"
+        [ -x ./feature_cost ] && run ./feature_cost --dim 2,3 --scalar $s --laplace2 7.07 \
+            --out "$out/feature_cost_$s.json"
+    done
+fi
+exit 0
