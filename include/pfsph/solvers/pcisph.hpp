@@ -444,7 +444,9 @@ class PcisphSolver
         Kokkos::deep_copy( ps, ph );
         Kokkos::deep_copy( Kokkos::subview( _fluid.density, range ), Scalar( 1 ) );
         Kokkos::deep_copy( Kokkos::subview( _fluid.p, range ), Scalar( 0 ) );
-        for ( const vector_view& a : { _fluid.a_pressure, _a_other, _a_int } )
+        // (No range-for over a braced list of Views: nvcc 13's front end rejects it.)
+        const vector_view cleared[] = { _fluid.a_pressure, _a_other, _a_int };
+        for ( const vector_view& a : cleared )
             Kokkos::deep_copy( Kokkos::subview( a, range ), vec_type::zero() );
         _fluid.count = _fluid_buffer.count = first + m;
         measure_motion(); // the new particles' speed bounds the next step
