@@ -183,15 +183,39 @@ std::vector<std::vector<double>> csv_rows( const fs::path& path, std::string& he
 
 // ---- bad scenes ----------------------------------------------------------------------------
 
+//! A scene spoiled in one field, and the field its error must name.
+struct BadCase
+{
+    const char* what;
+    std::string field;
+    std::function<void( json& )> spoil;
+};
+
+//! Runs each spoiled copy of `base` in scratch folder `name`: the run fails, its message names
+//! the scene file, the field (quoted) and what was expected, and no output folder appears.
+void expect_rejected( const std::string& name, const json& base,
+                      const std::vector<BadCase>& cases )
+{
+    const fs::path dir = scratch( name );
+    for ( const BadCase& c : cases )
+    {
+        SCOPED_TRACE( c.what );
+        json scene = base;
+        c.spoil( scene );
+        const RunResult result = run( dir, scene, dir / "out" );
+        EXPECT_EQ( result.code, pfsph::io::exit_failure );
+        EXPECT_NE( result.messages.find( ( dir / "scene.json" ).string() ), std::string::npos )
+            << result.messages;
+        EXPECT_NE( result.messages.find( "\"" + c.field + "\"" ), std::string::npos )
+            << result.messages;
+        EXPECT_NE( result.messages.find( "expected" ), std::string::npos ) << result.messages;
+        EXPECT_FALSE( fs::exists( dir / "out" ) );
+    }
+}
+
 TEST( Runner, BadScenesFailNamingFileAndFieldAndWriteNothing )
 {
-    struct Case
-    {
-        const char* what;
-        std::string field;
-        std::function<void( json& )> spoil;
-    };
-    const std::vector<Case> cases = {
+    const std::vector<BadCase> cases = {
         { "negative support", "support_factor", []( json& s ) { s["support_factor"] = -2.0; } },
         { "zero particles", "fluid_blocks", []( json& s ) { s["fluid_blocks"] = json::array(); } },
         { "fluid outside the domain", "fluid_blocks[0].box.max[0]",
@@ -235,7 +259,7 @@ TEST( Runner, BadScenesFailNamingFileAndFieldAndWriteNothing )
     const fs::path output = dir / "out";
     fs::create_directories( output );
     write_text( output / "sentinel.txt", "old results" );
-    for ( const Case& c : cases )
+    for ( const BadCase& c : cases )
     {
         SCOPED_TRACE( c.what );
         json scene = tiny_scene();
@@ -668,13 +692,7 @@ json collide_scene()
 // Bad bubbles_in_air blocks: the error names the file and the field.
 TEST( Runner, BadBubblesInAirFailNamingTheField )
 {
-    struct Case
-    {
-        const char* what;
-        std::string field;
-        std::function<void( json& )> spoil;
-    };
-    const std::vector<Case> cases = {
+    const std::vector<BadCase> cases = {
         { "no interaction force", "bubbles_in_air",
           []( json& s ) { s["interaction"]["force"] = "none"; } },
         { "a phase in two bubbles", "bubbles_in_air.bubbles[1].surface_phase",
@@ -695,21 +713,7 @@ TEST( Runner, BadBubblesInAirFailNamingTheField )
               s["interaction"]["coefficients"] = { { "film_a-gas_a", 1.0 } };
           } },
     };
-    const fs::path dir = scratch( "bad_air" );
-    for ( const Case& c : cases )
-    {
-        SCOPED_TRACE( c.what );
-        json scene = collide_scene();
-        c.spoil( scene );
-        const RunResult result = run( dir, scene, dir / "out" );
-        EXPECT_EQ( result.code, pfsph::io::exit_failure );
-        EXPECT_NE( result.messages.find( ( dir / "scene.json" ).string() ), std::string::npos )
-            << result.messages;
-        EXPECT_NE( result.messages.find( "\"" + c.field + "\"" ), std::string::npos )
-            << result.messages;
-        EXPECT_NE( result.messages.find( "expected" ), std::string::npos ) << result.messages;
-        EXPECT_FALSE( fs::exists( dir / "out" ) );
-    }
+    expect_rejected( "bad_air", collide_scene(), cases );
 }
 
 // The two colliding bubbles of scenes/bubbles_collide_air_2d.json, 4 ms: the film columns are
@@ -885,13 +889,7 @@ TEST( Runner, EmitterReportsAFullCapacity )
 
 TEST( Runner, BadEmittersFailNamingTheField )
 {
-    struct Case
-    {
-        const char* what;
-        std::string field;
-        std::function<void( json& )> spoil;
-    };
-    const std::vector<Case> cases = {
+    const std::vector<BadCase> cases = {
         { "nozzle outside the domain", "emitters[0].position[0]",
           []( json& s ) { s["emitters"][0]["position"][0] = 0.5; } },
         { "no direction", "emitters[0].direction",
@@ -910,21 +908,7 @@ TEST( Runner, BadEmittersFailNamingTheField )
               s["fluid_capacity"] = 10;
           } },
     };
-    const fs::path dir = scratch( "bad_emitter" );
-    for ( const Case& c : cases )
-    {
-        SCOPED_TRACE( c.what );
-        json scene = jet_scene();
-        c.spoil( scene );
-        const RunResult result = run( dir, scene, dir / "out" );
-        EXPECT_EQ( result.code, pfsph::io::exit_failure );
-        EXPECT_NE( result.messages.find( ( dir / "scene.json" ).string() ), std::string::npos )
-            << result.messages;
-        EXPECT_NE( result.messages.find( "\"" + c.field + "\"" ), std::string::npos )
-            << result.messages;
-        EXPECT_NE( result.messages.find( "expected" ), std::string::npos ) << result.messages;
-        EXPECT_FALSE( fs::exists( dir / "out" ) );
-    }
+    expect_rejected( "bad_emitter", jet_scene(), cases );
 }
 
 // ---- a blow-up -----------------------------------------------------------------------------
