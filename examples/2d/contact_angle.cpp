@@ -11,6 +11,8 @@
 //!
 //! Usage: contact_angle [--angles 30,60,90,120,150] [--n 20,30] [--tc 12] [--oh 0.1] [--once]
 //!                      [--kernel cubic|wendland] [--anneal 0] [--shift D] [--shift-v]
+//!                      [--support 2]
+//! --support sets h / dx (the wall gets max(3, ceil(H / dx)) layers).
 //! --shift D: particle shifting (PcisphConfig::particle_shifting), --shift-v with its velocity
 //! correction.
 
@@ -135,7 +137,11 @@ Result run( double theta_target, int n, const st::Options& o )
     Result out;
     const double rho = 1000, sigma = 0.07;
     const double dx = 1e-4;
-    const pfsph::SurfaceTensionModel model( 2, pfsph::ForceShape::cosine, dx );
+    const double support = o.number( "--support", 2.0 );
+    const pfsph::SurfaceTensionModel model( 2, pfsph::ForceShape::cosine, dx, 0.0, support );
+    // at least 3 wall layers, and as many as the force radius H reaches
+    const int layers =
+        std::max( 3, static_cast<int>( std::ceil( model.interaction_radius() / dx - 1e-9 ) ) );
     const double c_aa = model.cohesion_for( sigma, rho );
     const double c_wa = pfsph::adhesion_for_contact_angle( theta_target, c_aa );
     const double R0 = n * dx / std::sqrt( pfsph::pi<double> ); // radius of the free drop
@@ -143,6 +149,7 @@ Result run( double theta_target, int n, const st::Options& o )
 
     pfsph::PcisphConfig<2, double> cfg;
     cfg.spacing = dx;
+    cfg.support_factor = support;
     cfg.viscosity = o.number( "--oh", 0.1 ) * std::sqrt( sigma * R0 / rho );
     cfg.solid_volume = pfsph::SolidVolume::rest;
     cfg.dt_max = 1e-2 * tc; // the solver bounds dt by the pair forces and the viscosity
@@ -152,7 +159,7 @@ Result run( double theta_target, int n, const st::Options& o )
     cfg.shifting_velocity_correction = o.has( "--shift-v" );
     // the widest cap: 30 degrees spreads the area n^2 dx^2 over a half-width of 1.66 n dx
     const double half = 2.2 * n * dx + 4 * dx;
-    cfg.domain_lo = V{ { -half - 4 * dx, -4 * dx } };
+    cfg.domain_lo = V{ { -half - 4 * dx, -( layers + 1 ) * dx } };
     cfg.domain_hi = V{ { half + 4 * dx, 3.0 * n * dx } };
     std::vector<pfsph::Phase> phases{ { "liquid", true, rho }, { "wall", false, rho } };
     pfsph::CoefficientMatrix c( 2 );
@@ -170,7 +177,7 @@ Result run( double theta_target, int n, const st::Options& o )
             ph.push_back( 0 );
         }
     const int half_cells = static_cast<int>( half / dx );
-    for ( int l = 0; l < 3; ++l )
+    for ( int l = 0; l < layers; ++l )
         for ( int i = -half_cells; i < half_cells; ++i )
         {
             xs.push_back( V{ { ( i + 0.5 ) * dx, -( l + 0.5 ) * dx } } );
@@ -253,15 +260,16 @@ int main( int argc, char** argv )
     const auto angles = o.numbers( "--angles", "30,60,90,120,150" );
     const auto sizes = o.numbers( "--n", "20,30" );
     std::printf(
-        "# 2D contact angle, cosine force, kernel %s, default k = %.4f, h = 2 dx, double, %s; "
+        "# 2D contact angle, cosine force, kernel %s, default k = %.4f, h = %g dx, double, %s; "
         "wall: "
-        "3 layers on the fluid lattice, SolidVolume::rest, free slip; no gravity; Oh = %g, "
+        "max(3, ceil(H / dx)) layers on the fluid lattice, SolidVolume::rest, free slip; no "
+        "gravity; Oh = %g, "
         "%g t_c of the free drop, theta averaged over the last third; anneal %g u_c; shifting "
         "D = %g%s\n",
         o.text( "--kernel", "cubic" ).c_str(), pfsph::default_interaction_radius_factor<2>(),
-        o.has( "--once" ) ? "once_per_step" : "per_iteration", o.number( "--oh", 0.1 ),
-        o.number( "--tc", 12.0 ), o.number( "--anneal", 0.0 ), o.number( "--shift", 0.0 ),
-        o.has( "--shift-v" ) ? " with velocity correction" : "" );
+        o.number( "--support", 2.0 ), o.has( "--once" ) ? "once_per_step" : "per_iteration",
+        o.number( "--oh", 0.1 ), o.number( "--tc", 12.0 ), o.number( "--anneal", 0.0 ),
+        o.number( "--shift", 0.0 ), o.has( "--shift-v" ) ? " with velocity correction" : "" );
     std::printf(
         "# target  n(drop n x n)  R0/dx  c_wa/c_aa  theta[deg]  sd[deg]  error[deg]  "
         "height/dx  halfwidth/dx  umax/uc  steps  wall[s]  theta_fit[deg]  fit_error[deg]\n" );
