@@ -12,9 +12,10 @@
 //! Usage: oscillating_drop [--radii 5,7.07,10] [--eps 0.05] [--oh 0.01] [--periods 3]
 //!                         [--sigma-eff 1.0] [--once] [--force cosine|akinci]
 //!                         [--support 2] [--kernel cubic|wendland] [--trace]
-//!                         [--shift D] [--shift-v]
+//!                         [--shift D] [--shift-v] [--k K]
 //! --shift D turns on particle shifting (PcisphConfig::particle_shifting) in both phases,
 //! --shift-v its velocity correction.
+//! --k sets the interaction radius factor (0: the default (80/30)^(1/2)).
 //! --support sets h / dx (the lambda of h / dx != 2 is the mean field times the h = 2 dx ratio).
 
 #include "../surface_tension_common.hpp"
@@ -47,8 +48,8 @@ Result run( double r_over_H, const st::Options& o )
     Result out;
     const double rho = 1000, sigma = 0.07, dx = 1e-4;
     const double support = o.number( "--support", 2.0 );
-    const pfsph::SurfaceTensionModel model( 2, pfsph::force_shape_of<Force>::value, dx, 0.0,
-                                            support );
+    const pfsph::SurfaceTensionModel model( 2, pfsph::force_shape_of<Force>::value, dx,
+                                            o.number( "--k", 0.0 ), support );
     const double c_aa = model.cohesion_for( sigma, rho );
     const int n = static_cast<int>( std::lround( std::sqrt( pfsph::pi<double> ) * r_over_H *
                                                  model.interaction_radius() / dx ) );
@@ -62,6 +63,7 @@ Result run( double r_over_H, const st::Options& o )
         pfsph::PcisphConfig<2, double> cfg;
         cfg.spacing = dx;
         cfg.support_factor = support;
+        cfg.interaction_radius_factor = model.k();
         cfg.viscosity = oh * std::sqrt( sigma * R / rho );
         // the solver bounds dt by the pair forces and the viscosity itself
         cfg.dt_max = 1e-2 * tc;
@@ -183,12 +185,13 @@ int main( int argc, char** argv )
     const double ratio = o.number( "--sigma-eff", 1.0 );
     const std::string force = o.text( "--force", "cosine" );
     std::printf(
-        "# 2D oscillating drop n = 2, force %s, kernel %s, default k, h = %g dx, double, %s, "
+        "# 2D oscillating drop n = 2, force %s, kernel %s, k = %g (0: default), h = %g dx, double, "
+        "%s, "
         "eps = %g, Oh = %g, sigma = 0.07, rho = 1000; sigma_eff / sigma = %g for the second "
         "analytic period; shifting D = %g%s\n",
-        force.c_str(), o.text( "--kernel", "cubic" ).c_str(), o.number( "--support", 2.0 ),
-        o.has( "--once" ) ? "once_per_step" : "per_iteration", o.number( "--eps", 0.05 ),
-        o.number( "--oh", 0.01 ), ratio, o.number( "--shift", 0.0 ),
+        force.c_str(), o.text( "--kernel", "cubic" ).c_str(), o.number( "--k", 0.0 ),
+        o.number( "--support", 2.0 ), o.has( "--once" ) ? "once_per_step" : "per_iteration",
+        o.number( "--eps", 0.05 ), o.number( "--oh", 0.01 ), ratio, o.number( "--shift", 0.0 ),
         o.has( "--shift-v" ) ? " with velocity correction" : "" );
     std::printf(
         "#  R/H   R/dx      N  T_ke/T_sigma  err[%%]  T_ke/T_eff  err[%%]  T_shape/T_sigma  "
