@@ -37,6 +37,7 @@ struct LaplaceParameters
     double jitter = 0;      //!< random initial displacement, in dx
     bool hexagonal = false; //!< 2D: start from a hexagonal disc instead of a square
     double support = 2.0;   //!< h / dx
+    double k = 0.0;         //!< interaction radius factor (0: the default (80/30)^(1/Dim))
     double shifting = 0.0;  //!< PcisphConfig::particle_shifting (D)
     bool shifting_velocity = false;
 };
@@ -72,7 +73,7 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     using Solver =
         pfsph::PcisphSolver<Dim, Scalar, Kokkos::DefaultExecutionSpace, Kernel, Force, Filter>;
     DropRun out;
-    const pfsph::SurfaceTensionModel model( Dim, pfsph::force_shape_of<Force>::value, dx, 0.0,
+    const pfsph::SurfaceTensionModel model( Dim, pfsph::force_shape_of<Force>::value, dx, par.k,
                                             par.support, par.mean_field );
     const double H = model.interaction_radius();
     const double R_target = r_over_H * H;
@@ -89,6 +90,7 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     pfsph::PcisphConfig<Dim, Scalar> cfg;
     cfg.spacing = Scalar( dx );
     cfg.support_factor = Scalar( par.support );
+    cfg.interaction_radius_factor = Scalar( model.k() );
     cfg.viscosity = Scalar( par.ohnesorge * std::sqrt( par.sigma * R / par.rho ) );
     cfg.density_tolerance = Scalar( par.tolerance );
     // 1 % of t_c; the solver bounds dt by the pair forces and the viscosity itself
@@ -252,8 +254,8 @@ template <int Dim, class Scalar, class Force, class Filter = pfsph::NoFilter,
 LaplaceSummary laplace_study( const std::vector<double>& radii_over_H0, int levels,
                               const LaplaceParameters& par )
 {
-    const pfsph::SurfaceTensionModel model0( Dim, pfsph::force_shape_of<Force>::value, par.dx0, 0.0,
-                                             par.support, par.mean_field );
+    const pfsph::SurfaceTensionModel model0( Dim, pfsph::force_shape_of<Force>::value, par.dx0,
+                                             par.k, par.support, par.mean_field );
     const double H0 = model0.interaction_radius();
     std::printf( "# %dD Laplace, force %s, kernel %s, k = %.4f, h = %g dx, H/dx = %.4f, %s, %s, "
                  "sigma = %g, rho = %g, Oh = %g, %g t_c (average over the last %.0f%%), "
@@ -393,6 +395,7 @@ int laplace_main( int argc, char** argv, const std::vector<double>& radii, int l
     par.trace = static_cast<int>( o.number( "--trace", 0 ) );
     par.jitter = o.number( "--jitter", 0.0 );
     par.support = o.number( "--support", 2.0 );
+    par.k = o.number( "--k", 0.0 );
     par.shifting = o.number( "--shift", 0.0 );
     par.shifting_velocity = o.has( "--shift-v" );
     if ( Dim == 2 )

@@ -11,7 +11,7 @@
 //!
 //! Usage: contact_angle [--angles 30,60,90,120,150] [--n 20,30] [--tc 12] [--oh 0.1] [--once]
 //!                      [--kernel cubic|wendland] [--anneal 0] [--shift D] [--shift-v]
-//!                      [--support 2]
+//!                      [--support 2] [--k K]
 //! --support sets h / dx (the wall gets max(3, ceil(H / dx)) layers).
 //! --shift D: particle shifting (PcisphConfig::particle_shifting), --shift-v with its velocity
 //! correction.
@@ -138,7 +138,8 @@ Result run( double theta_target, int n, const st::Options& o )
     const double rho = 1000, sigma = 0.07;
     const double dx = 1e-4;
     const double support = o.number( "--support", 2.0 );
-    const pfsph::SurfaceTensionModel model( 2, pfsph::ForceShape::cosine, dx, 0.0, support );
+    const pfsph::SurfaceTensionModel model( 2, pfsph::ForceShape::cosine, dx,
+                                            o.number( "--k", 0.0 ), support );
     // at least 3 wall layers, and as many as the force radius H reaches
     const int layers =
         std::max( 3, static_cast<int>( std::ceil( model.interaction_radius() / dx - 1e-9 ) ) );
@@ -150,6 +151,7 @@ Result run( double theta_target, int n, const st::Options& o )
     pfsph::PcisphConfig<2, double> cfg;
     cfg.spacing = dx;
     cfg.support_factor = support;
+    cfg.interaction_radius_factor = model.k();
     cfg.viscosity = o.number( "--oh", 0.1 ) * std::sqrt( sigma * R0 / rho );
     cfg.solid_volume = pfsph::SolidVolume::rest;
     cfg.dt_max = 1e-2 * tc; // the solver bounds dt by the pair forces and the viscosity
@@ -260,16 +262,18 @@ int main( int argc, char** argv )
     const auto angles = o.numbers( "--angles", "30,60,90,120,150" );
     const auto sizes = o.numbers( "--n", "20,30" );
     std::printf(
-        "# 2D contact angle, cosine force, kernel %s, default k = %.4f, h = %g dx, double, %s; "
+        "# 2D contact angle, cosine force, kernel %s, k = %g (0: default %.4f), h = %g dx, "
+        "double, %s; "
         "wall: "
         "max(3, ceil(H / dx)) layers on the fluid lattice, SolidVolume::rest, free slip; no "
         "gravity; Oh = %g, "
         "%g t_c of the free drop, theta averaged over the last third; anneal %g u_c; shifting "
         "D = %g%s\n",
-        o.text( "--kernel", "cubic" ).c_str(), pfsph::default_interaction_radius_factor<2>(),
-        o.number( "--support", 2.0 ), o.has( "--once" ) ? "once_per_step" : "per_iteration",
-        o.number( "--oh", 0.1 ), o.number( "--tc", 12.0 ), o.number( "--anneal", 0.0 ),
-        o.number( "--shift", 0.0 ), o.has( "--shift-v" ) ? " with velocity correction" : "" );
+        o.text( "--kernel", "cubic" ).c_str(), o.number( "--k", 0.0 ),
+        pfsph::default_interaction_radius_factor<2>(), o.number( "--support", 2.0 ),
+        o.has( "--once" ) ? "once_per_step" : "per_iteration", o.number( "--oh", 0.1 ),
+        o.number( "--tc", 12.0 ), o.number( "--anneal", 0.0 ), o.number( "--shift", 0.0 ),
+        o.has( "--shift-v" ) ? " with velocity correction" : "" );
     std::printf(
         "# target  n(drop n x n)  R0/dx  c_wa/c_aa  theta[deg]  sd[deg]  error[deg]  "
         "height/dx  halfwidth/dx  umax/uc  steps  wall[s]  theta_fit[deg]  fit_error[deg]\n" );
