@@ -5,9 +5,10 @@
 //! (theta_fit) from a circle fitted to the outline above y = 2 dx (fitted_angle).
 //!
 //! Wall: a half-space of solid particles on the fluid's lattice (top layer dx below the first
-//! fluid layer, wall surface y = 0 midway), 3 layers, SolidVolume::rest (V_b = V0): the wall
-//! calibration.hpp assumes (3 layers reach deeper than H = 3.27 dx below the first fluid layer).
-//! Cosine force, default k, h = 2 dx, double precision, free slip at the wall.
+//! fluid layer, wall surface y = 0 midway), max(3, ceil(H / dx)) layers, SolidVolume::rest
+//! (V_b = V0): the wall calibration.hpp assumes (3 layers reach deeper than H = 3.27 dx below
+//! the first fluid layer at the defaults). Cosine force, k and h = 2 dx by default (--k,
+//! --support), double precision, free slip at the wall.
 //!
 //! Usage: contact_angle [--angles 30,60,90,120,150] [--n 20,30] [--tc 12] [--oh 0.1] [--once]
 //!                      [--kernel cubic|wendland] [--anneal 0] [--shift D] [--shift-v]
