@@ -7,12 +7,13 @@
 //! Wall: a half-space of solid particles on the fluid's lattice (top layer dx below the first
 //! fluid layer, wall surface y = 0 midway), max(3, ceil(H / dx)) layers, SolidVolume::rest
 //! (V_b = V0): the wall calibration.hpp assumes (3 layers reach deeper than H = 3.27 dx below
-//! the first fluid layer at the defaults). Cosine force, k and h = 2 dx by default (--k,
+//! the first fluid layer at the defaults). Cosine force (--force akinci), k and h = 2 dx by default
+//! (--k,
 //! --support), double precision, free slip at the wall.
 //!
 //! Usage: contact_angle [--angles 30,60,90,120,150] [--n 20,30] [--tc 12] [--oh 0.1] [--once]
 //!                      [--kernel cubic|wendland] [--anneal 0] [--shift D] [--shift-v]
-//!                      [--support 2] [--k K]
+//!                      [--support 2] [--k K] [--force cosine|akinci]
 //! --support sets h / dx (the wall gets max(3, ceil(H / dx)) layers).
 //! --shift D: particle shifting (PcisphConfig::particle_shifting), --shift-v with its velocity
 //! correction.
@@ -28,9 +29,8 @@
 namespace
 {
 
-template <template <int, class> class Kernel>
-using SolverWith =
-    pfsph::PcisphSolver<2, double, Kokkos::DefaultExecutionSpace, Kernel, pfsph::CosineForce>;
+template <template <int, class> class Kernel, class Force = pfsph::CosineForce>
+using SolverWith = pfsph::PcisphSolver<2, double, Kokkos::DefaultExecutionSpace, Kernel, Force>;
 using V = pfsph::Vec<2, double>;
 
 struct Result
@@ -131,15 +131,15 @@ double fitted_angle( const std::vector<V>& x, double dx )
 } // namespace
 
 //! Runs one drop of n x n particles with target angle theta_target.
-template <template <int, class> class Kernel>
+template <template <int, class> class Kernel, class Force = pfsph::CosineForce>
 Result run( double theta_target, int n, const st::Options& o )
 {
-    using Solver = SolverWith<Kernel>;
+    using Solver = SolverWith<Kernel, Force>;
     Result out;
     const double rho = 1000, sigma = 0.07;
     const double dx = 1e-4;
     const double support = o.number( "--support", 2.0 );
-    const pfsph::SurfaceTensionModel model( 2, pfsph::ForceShape::cosine, dx,
+    const pfsph::SurfaceTensionModel model( 2, pfsph::force_shape_of<Force>::value, dx,
                                             o.number( "--k", 0.0 ), support );
     // at least 3 wall layers, and as many as the force radius H reaches
     const int layers =
@@ -263,18 +263,18 @@ int main( int argc, char** argv )
     const auto angles = o.numbers( "--angles", "30,60,90,120,150" );
     const auto sizes = o.numbers( "--n", "20,30" );
     std::printf(
-        "# 2D contact angle, cosine force, kernel %s, k = %g (0: default %.4f), h = %g dx, "
+        "# 2D contact angle, %s force, kernel %s, k = %g (0: default %.4f), h = %g dx, "
         "double, %s; "
         "wall: "
         "max(3, ceil(H / dx)) layers on the fluid lattice, SolidVolume::rest, free slip; no "
         "gravity; Oh = %g, "
         "%g t_c of the free drop, theta averaged over the last third; anneal %g u_c; shifting "
         "D = %g%s\n",
-        o.text( "--kernel", "cubic" ).c_str(), o.number( "--k", 0.0 ),
-        pfsph::default_interaction_radius_factor<2>(), o.number( "--support", 2.0 ),
-        o.has( "--once" ) ? "once_per_step" : "per_iteration", o.number( "--oh", 0.1 ),
-        o.number( "--tc", 12.0 ), o.number( "--anneal", 0.0 ), o.number( "--shift", 0.0 ),
-        o.has( "--shift-v" ) ? " with velocity correction" : "" );
+        o.text( "--force", "cosine" ).c_str(), o.text( "--kernel", "cubic" ).c_str(),
+        o.number( "--k", 0.0 ), pfsph::default_interaction_radius_factor<2>(),
+        o.number( "--support", 2.0 ), o.has( "--once" ) ? "once_per_step" : "per_iteration",
+        o.number( "--oh", 0.1 ), o.number( "--tc", 12.0 ), o.number( "--anneal", 0.0 ),
+        o.number( "--shift", 0.0 ), o.has( "--shift-v" ) ? " with velocity correction" : "" );
     std::printf(
         "# target  n(drop n x n)  R0/dx  c_wa/c_aa  theta[deg]  sd[deg]  error[deg]  "
         "height/dx  halfwidth/dx  umax/uc  steps  wall[s]  theta_fit[deg]  fit_error[deg]\n" );
@@ -283,9 +283,14 @@ int main( int argc, char** argv )
     for ( double n : sizes )
         for ( double th : angles )
         {
-            const Result r = o.text( "--kernel", "cubic" ) == "wendland"
-                                 ? run<pfsph::WendlandC2>( th, static_cast<int>( n ), o )
-                                 : run<pfsph::CubicSpline>( th, static_cast<int>( n ), o );
+            const bool wendland = o.text( "--kernel", "cubic" ) == "wendland";
+            const int nn = static_cast<int>( n );
+            const Result r =
+                o.text( "--force", "cosine" ) == "akinci"
+                    ? ( wendland ? run<pfsph::WendlandC2, pfsph::AkinciForce>( th, nn, o )
+                                 : run<pfsph::CubicSpline, pfsph::AkinciForce>( th, nn, o ) )
+                    : ( wendland ? run<pfsph::WendlandC2>( th, nn, o )
+                                 : run<pfsph::CubicSpline>( th, nn, o ) );
             const double err = r.theta - th;
             std::printf( "%8.1f %14d %6.1f %10.4f %11.2f %8.2f %11.2f %10.2f %13.2f %8.3f %6lld "
                          "%8.1f %14.2f "
