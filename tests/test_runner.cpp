@@ -193,8 +193,7 @@ struct BadCase
 
 //! Runs each spoiled copy of `base` in scratch folder `name`: the run fails, its message names
 //! the scene file, the field (quoted) and what was expected, and no output folder appears.
-void expect_rejected( const std::string& name, const json& base,
-                      const std::vector<BadCase>& cases )
+void expect_rejected( const std::string& name, const json& base, const std::vector<BadCase>& cases )
 {
     const fs::path dir = scratch( name );
     for ( const BadCase& c : cases )
