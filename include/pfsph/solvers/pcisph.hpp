@@ -285,34 +285,15 @@ class PcisphSolver
                                          std::to_string( nf ) + " fluid particles" );
         const int capacity = std::max( nf, fluid_capacity );
         const int ns = static_cast<int>( solid_x.size() );
-        if ( fluid_v.size() != fluid_x.size() || fluid_phase.size() != fluid_x.size() )
-            throw std::invalid_argument(
-                "pfsph::PcisphSolver::set_particles: fluid arrays differ in length" );
+        check_fluid_input( "set_particles: fluid", fluid_x, fluid_v, fluid_phase );
         if ( solid_phase.size() != solid_x.size() )
             throw std::invalid_argument(
                 "pfsph::PcisphSolver::set_particles: solid arrays differ in length" );
         const int np = static_cast<int>( _phases.size() );
-        auto finite = []( const vec_type& x ) {
-            for ( int d = 0; d < Dim; ++d )
-                if ( !std::isfinite( double( x[d] ) ) )
-                    return false;
-            return true;
-        };
-        for ( int i = 0; i < nf; ++i )
-            if ( !finite( fluid_x[i] ) || !finite( fluid_v[i] ) )
-                throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: fluid particle " +
-                                             std::to_string( i ) +
-                                             " has a non-finite position or velocity" );
         for ( int i = 0; i < ns; ++i )
-            if ( !finite( solid_x[i] ) )
+            if ( !all_finite( solid_x[i] ) )
                 throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: solid particle " +
                                              std::to_string( i ) + " has a non-finite position" );
-        for ( int i = 0; i < nf; ++i )
-            if ( fluid_phase[i] < 0 || fluid_phase[i] >= np || !_phases[fluid_phase[i]].fluid )
-                throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: fluid particle " +
-                                             std::to_string( i ) + " has phase id " +
-                                             std::to_string( fluid_phase[i] ) +
-                                             ", which is not a fluid phase" );
         for ( int i = 0; i < ns; ++i )
             if ( solid_phase[i] < 0 || solid_phase[i] >= np || _phases[solid_phase[i]].fluid )
                 throw std::invalid_argument( "pfsph::PcisphSolver::set_particles: solid particle " +
@@ -339,21 +320,7 @@ class PcisphSolver
         _fluid = fluid_type( capacity, "pfsph::fluid" );
         _fluid_buffer = fluid_type( capacity, "pfsph::fluid_buffer" );
         _fluid.count = _fluid_buffer.count = nf;
-        {
-            auto x = Kokkos::create_mirror_view( _fluid.x );
-            auto v = Kokkos::create_mirror_view( _fluid.v );
-            auto ph = Kokkos::create_mirror_view( _fluid.phase );
-            for ( int i = 0; i < nf; ++i )
-            {
-                x( i ) = fluid_x[i];
-                v( i ) = fluid_v[i];
-                ph( i ) = fluid_phase[i];
-            }
-            Kokkos::deep_copy( _fluid.x, x );
-            Kokkos::deep_copy( _fluid.v, v );
-            Kokkos::deep_copy( _fluid.phase, ph );
-            Kokkos::deep_copy( _fluid.density, Scalar( 1 ) );
-        }
+        upload_fluid( 0, nf, fluid_x, fluid_v, fluid_phase );
         _x_pred = vector_view( "pfsph::PcisphSolver::x_pred", capacity );
         _a_other = vector_view( "pfsph::PcisphSolver::a_other", capacity );
         _a_int = vector_view( "pfsph::PcisphSolver::a_int", capacity );
@@ -402,47 +369,14 @@ class PcisphSolver
     int add_fluid_particles( const std::vector<vec_type>& x, const std::vector<vec_type>& v,
                              const std::vector<int>& phase )
     {
-        if ( v.size() != x.size() || phase.size() != x.size() )
-            throw std::invalid_argument(
-                "pfsph::PcisphSolver::add_fluid_particles: arrays differ in length" );
-        const int np = static_cast<int>( _phases.size() );
-        for ( std::size_t i = 0; i < x.size(); ++i )
-        {
-            bool finite = true;
-            for ( int d = 0; d < Dim; ++d )
-                finite = finite && std::isfinite( double( x[i][d] ) ) &&
-                         std::isfinite( double( v[i][d] ) );
-            if ( !finite )
-                throw std::invalid_argument( "pfsph::PcisphSolver::add_fluid_particles: particle " +
-                                             std::to_string( i ) +
-                                             " has a non-finite position or velocity" );
-            if ( phase[i] < 0 || phase[i] >= np || !_phases[phase[i]].fluid )
-                throw std::invalid_argument( "pfsph::PcisphSolver::add_fluid_particles: particle " +
-                                             std::to_string( i ) + " has phase id " +
-                                             std::to_string( phase[i] ) +
-                                             ", which is not a fluid phase" );
-        }
+        check_fluid_input( "add_fluid_particles:", x, v, phase );
         const int first = _fluid.count;
         const int m = std::min( static_cast<int>( x.size() ), _fluid.capacity() - first );
         if ( m <= 0 )
             return 0;
+        upload_fluid( first, m, x, v, phase );
+        // The other per-particle state of the new ones (set_particles' fresh Views are zero).
         const auto range = Kokkos::make_pair( first, first + m );
-        auto xs = Kokkos::subview( _fluid.x, range );
-        auto vs = Kokkos::subview( _fluid.v, range );
-        auto ps = Kokkos::subview( _fluid.phase, range );
-        auto xh = Kokkos::create_mirror_view( xs );
-        auto vh = Kokkos::create_mirror_view( vs );
-        auto ph = Kokkos::create_mirror_view( ps );
-        for ( int i = 0; i < m; ++i )
-        {
-            xh( i ) = x[i];
-            vh( i ) = v[i];
-            ph( i ) = phase[i];
-        }
-        Kokkos::deep_copy( xs, xh );
-        Kokkos::deep_copy( vs, vh );
-        Kokkos::deep_copy( ps, ph );
-        Kokkos::deep_copy( Kokkos::subview( _fluid.density, range ), Scalar( 1 ) );
         Kokkos::deep_copy( Kokkos::subview( _fluid.p, range ), Scalar( 0 ) );
         // (No range-for over a braced list of Views: nvcc 13's front end rejects it.)
         const vector_view cleared[] = { _fluid.a_pressure, _a_other, _a_int };
@@ -1068,6 +1002,57 @@ class PcisphSolver
     }
 
   private:
+    static bool all_finite( const vec_type& x )
+    {
+        for ( int d = 0; d < Dim; ++d )
+            if ( !std::isfinite( double( x[d] ) ) )
+                return false;
+        return true;
+    }
+
+    //! Throws unless the fluid arrays have one length, finite values and fluid phase ids;
+    //! `where` prefixes the messages ("set_particles: fluid", "add_fluid_particles:").
+    void check_fluid_input( const std::string& where, const std::vector<vec_type>& x,
+                            const std::vector<vec_type>& v, const std::vector<int>& phase ) const
+    {
+        const std::string head = "pfsph::PcisphSolver::" + where;
+        if ( v.size() != x.size() || phase.size() != x.size() )
+            throw std::invalid_argument( head + " arrays differ in length" );
+        for ( std::size_t i = 0; i < x.size(); ++i )
+            if ( !all_finite( x[i] ) || !all_finite( v[i] ) )
+                throw std::invalid_argument( head + " particle " + std::to_string( i ) +
+                                             " has a non-finite position or velocity" );
+        const int np = static_cast<int>( _phases.size() );
+        for ( std::size_t i = 0; i < x.size(); ++i )
+            if ( phase[i] < 0 || phase[i] >= np || !_phases[phase[i]].fluid )
+                throw std::invalid_argument( head + " particle " + std::to_string( i ) +
+                                             " has phase id " + std::to_string( phase[i] ) +
+                                             ", which is not a fluid phase" );
+    }
+
+    //! Copies the first `m` host particles to fluid slots [first, first + m), at rest density.
+    void upload_fluid( const int first, const int m, const std::vector<vec_type>& x,
+                       const std::vector<vec_type>& v, const std::vector<int>& phase )
+    {
+        const auto range = Kokkos::make_pair( first, first + m );
+        auto xs = Kokkos::subview( _fluid.x, range );
+        auto vs = Kokkos::subview( _fluid.v, range );
+        auto ps = Kokkos::subview( _fluid.phase, range );
+        auto xh = Kokkos::create_mirror_view( xs );
+        auto vh = Kokkos::create_mirror_view( vs );
+        auto ph = Kokkos::create_mirror_view( ps );
+        for ( int i = 0; i < m; ++i )
+        {
+            xh( i ) = x[i];
+            vh( i ) = v[i];
+            ph( i ) = phase[i];
+        }
+        Kokkos::deep_copy( xs, xh );
+        Kokkos::deep_copy( vs, vh );
+        Kokkos::deep_copy( ps, ph );
+        Kokkos::deep_copy( Kokkos::subview( _fluid.density, range ), Scalar( 1 ) );
+    }
+
     //! The loop array holds a slot per allowed iteration (at least one).
     void reserve_loop_slots()
     {
