@@ -472,6 +472,7 @@ class PcisphSolver
             integrate( dt );
             if ( _config.particle_shifting > Scalar( 0 ) )
                 shift();
+            measure_motion(); // once, after the last change of x and v
             return 0;
         } );
         _times.steps += 1;
@@ -824,7 +825,7 @@ class PcisphSolver
         return false;
     }
 
-    //! Semi-implicit Euler: v += dt a, x += dt v; measures max speed and acceleration.
+    //! Semi-implicit Euler: v += dt a, x += dt v (step() measures the motion afterwards).
     void integrate( Scalar dt )
     {
         const Context c = context();
@@ -837,7 +838,6 @@ class PcisphSolver
                 c.v( i ) = v;
                 c.x( i ) = c.x( i ) + v * dt;
             } );
-        measure_motion();
     }
 
     //! Particle shifting (PcisphConfig::particle_shifting > 0) at the positions after
@@ -854,8 +854,6 @@ class PcisphSolver
         shift_particles<Dim>( _space, _fluid.x, _fluid.v, _fluid.count, _fluid_rows, _solid.x,
                               _solid.volume, _solid_rows, _w, _w_large, _v0, _h, s, _x_pred,
                               _v_shift );
-        if ( s.velocity_correction )
-            measure_motion();
     }
 
     //! Max speed, max total acceleration and finiteness of the state.
