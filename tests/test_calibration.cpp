@@ -183,8 +183,12 @@ TEST( Calibration, SoftestSettingHasASlopeFittedEntry )
                nullptr );
     // the entries of the default settings are per-drop means
     for ( const pfsph::MeasuredLambda& d : pfsph::measured_lambda_table )
+    {
         if ( pfsph::is_default_entry( d ) )
+        {
             EXPECT_EQ( d.fit, pfsph::LambdaFit::drop_mean );
+        }
+    }
 }
 
 TEST( Calibration, GivenRatioReplacesTheTable )
@@ -346,6 +350,16 @@ TEST( Calibration, BadInputsThrow )
     expect_invalid( [&] { pfsph::contact_angle_cosine( s ); }, "mix" );
     expect_invalid( [&] { pfsph::interaction_time_step( 0.0, 1000, 1e-3, 2 ); },
                     "largest coefficient" );
+    expect_invalid( [&] { pfsph::force_shape_from_id( "Cosine" ); }, "\"Cosine\"" );
+    expect_invalid( [&] { pfsph::kernel_shape_from_id( "wendland" ); }, "\"wendland\"" );
+}
+
+TEST( Calibration, ShapeIdsRoundTrip )
+{
+    for ( auto s : { pfsph::ForceShape::cosine, pfsph::ForceShape::akinci } )
+        EXPECT_EQ( pfsph::force_shape_from_id( pfsph::to_string( s ) ), s );
+    for ( auto s : { pfsph::KernelShape::cubic_spline, pfsph::KernelShape::wendland_c2 } )
+        EXPECT_EQ( pfsph::kernel_shape_from_id( pfsph::to_string( s ) ), s );
 }
 
 TEST( Calibration, InteractionTimeStep )

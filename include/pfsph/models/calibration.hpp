@@ -51,6 +51,7 @@
 #include <pfsph/models/interaction_force.hpp>
 
 #include <cmath>
+#include <initializer_list>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -70,6 +71,17 @@ enum class ForceShape
 inline const char* to_string( ForceShape s )
 {
     return s == ForceShape::cosine ? "cosine" : "akinci";
+}
+
+//! The ForceShape whose to_string is id (the scene files' interaction.force); throws
+//! std::invalid_argument naming id otherwise.
+inline ForceShape force_shape_from_id( const std::string& id )
+{
+    for ( ForceShape s : { ForceShape::cosine, ForceShape::akinci } )
+        if ( id == to_string( s ) )
+            return s;
+    throw std::invalid_argument( "pfsph: unknown force shape \"" + id +
+                                 "\" (expected \"cosine\" | \"akinci\")" );
 }
 
 //! ForceShape of a force functor (compile-time error for shapes without one).
@@ -98,6 +110,17 @@ enum class KernelShape
 inline const char* to_string( KernelShape s )
 {
     return s == KernelShape::cubic_spline ? "cubic_spline" : "wendland_c2";
+}
+
+//! The KernelShape whose to_string is id (the scene files' kernel); throws
+//! std::invalid_argument naming id otherwise.
+inline KernelShape kernel_shape_from_id( const std::string& id )
+{
+    for ( KernelShape s : { KernelShape::cubic_spline, KernelShape::wendland_c2 } )
+        if ( id == to_string( s ) )
+            return s;
+    throw std::invalid_argument( "pfsph: unknown kernel \"" + id +
+                                 "\" (expected \"cubic_spline\" | \"wendland_c2\")" );
 }
 
 //! KernelShape of a kernel class template (compile-time error for kernels without one).

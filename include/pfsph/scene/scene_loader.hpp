@@ -164,12 +164,10 @@ inline void design_interaction( SceneSpec& spec, const ObjectReader& reader,
     if ( interaction.force == "none" )
         reader.fail( first, "physical targets need an interaction force: expected "
                             "interaction.force \"cosine\" | \"akinci\", got \"none\"" );
+    // both ids were checked by reader.choice against the shapes' names
     const pfsph::SurfaceTensionModel model(
-        spec.dim,
-        interaction.force == "cosine" ? pfsph::ForceShape::cosine : pfsph::ForceShape::akinci,
-        spec.particle_spacing, interaction.k, spec.support_factor, false,
-        spec.kernel == "wendland_c2" ? pfsph::KernelShape::wendland_c2
-                                     : pfsph::KernelShape::cubic_spline );
+        spec.dim, pfsph::force_shape_from_id( interaction.force ), spec.particle_spacing,
+        interaction.k, spec.support_factor, false, pfsph::kernel_shape_from_id( spec.kernel ) );
     if ( reader.has( "surface_tension" ) || reader.has( "interfacial_tension" ) )
     {
         // lambda designs these two; a contact angle alone needs only the ratio c_wa / c_aa

@@ -1077,33 +1077,22 @@ class PcisphSolver
             }
         Kokkos::deep_copy( _fluid_coupling, _fluid_coupling_host );
         Kokkos::deep_copy( _solid_coupling, _solid_coupling_host );
-        _interaction_dt = Force::enabled ? interaction_time_bound( _fluid_coupling_host,
-                                                                   _solid_coupling_host, np )
-                                         : Scalar( 0 );
+        _interaction_dt = Force::enabled ? interaction_time_bound() : Scalar( 0 );
     }
 
-    //! The pair-force bound of interaction_dt() from the host couplings (c_ab m_b, c_aw rho_a).
-    template <class FluidCoupling, class SolidCoupling>
-    Scalar interaction_time_bound( const FluidCoupling& fc, const SolidCoupling& sc, int np ) const
+    //! The pair-force bound of interaction_dt(): 0.4 sqrt(dx / (n_H max c m)), with the largest
+    //! coupling of the host tables (c_ab m_b, c_aw rho_a V0) and n_H the lattice sites within H.
+    Scalar interaction_time_bound() const
     {
+        const int np = static_cast<int>( _phases.size() );
         double cm = 0;
         for ( int a = 0; a < np; ++a )
             for ( int b = 0; b < np; ++b )
-                cm = std::max( { cm, double( fc( a, b ) ), double( sc( a, b ) * _v0 ) } );
-        if ( !( cm > 0 ) )
+                cm = std::max( { cm, double( _fluid_coupling_host( a, b ) ),
+                                 double( _solid_coupling_host( a, b ) * _v0 ) } );
+        if ( !( cm > 0 ) || _interaction_sites == 0 )
             return Scalar( 0 );
-        const double dx = double( _config.spacing ), reach = double( _H ) / dx;
-        const int n = static_cast<int>( reach );
-        const int kz = Dim == 3 ? n : 0;
-        int sites = 0;
-        for ( int a = -n; a <= n; ++a )
-            for ( int b = -n; b <= n; ++b )
-                for ( int e = -kz; e <= kz; ++e )
-                {
-                    const double r2 = double( a * a + b * b + e * e );
-                    sites += r2 > 0 && r2 < reach * reach ? 1 : 0;
-                }
-        return Scalar( 0.4 * std::sqrt( dx / ( sites * cm ) ) );
+        return Scalar( 0.4 * std::sqrt( double( _config.spacing ) / ( _interaction_sites * cm ) ) );
     }
 
     //! V0 = 1 / sum_lattice W and K = |sum grad W|^2 + sum |grad W|^2 on a full lattice of
@@ -1195,6 +1184,19 @@ class PcisphSolver
                 }
         _jacobi_spectrum = largest / ( double( _stiffness_sum ) );
         _relaxation = Scalar( std::min( 0.5, 1.6 / _jacobi_spectrum ) );
+
+        // lattice sites within the interaction radius, for interaction_time_bound()
+        const double range = double( _H ) / dx;
+        const int n = static_cast<int>( range );
+        const int nz = Dim == 3 ? n : 0;
+        _interaction_sites = 0;
+        for ( int a = -n; a <= n; ++a )
+            for ( int b = -n; b <= n; ++b )
+                for ( int e = -nz; e <= nz; ++e )
+                {
+                    const double r2 = double( a * a + b * b + e * e );
+                    _interaction_sites += r2 > 0 && r2 < range * range ? 1 : 0;
+                }
     }
 
     execution_space _space;
@@ -1205,6 +1207,7 @@ class PcisphSolver
     Scalar _gradient_normalisation = 1;
     Scalar _interaction_dt = 0; //!< pair-force time-step bound (0: none)
     double _jacobi_spectrum = 0;
+    int _interaction_sites = 0; //!< lattice sites within H (compute_lattice_constants)
     kernel_type _w{}, _w_large{};
     GridGeometry<Dim, Scalar> _grid{};
     CellBinning<Dim, Scalar, execution_space> _fluid_bins, _solid_bins;
