@@ -65,4 +65,21 @@ struct AkinciForce
     }
 };
 
+//! Sites of a lattice of spacing dx within distance H of a site, the site itself excluded
+//! (n_H of the pair-force time-step bound). Host only.
+inline int lattice_sites_within( int dim, double H_over_dx )
+{
+    const int reach = static_cast<int>( H_over_dx );
+    const int kz = dim == 3 ? reach : 0;
+    int count = 0;
+    for ( int a = -reach; a <= reach; ++a )
+        for ( int b = -reach; b <= reach; ++b )
+            for ( int e = -kz; e <= kz; ++e )
+            {
+                const double r2 = double( a * a + b * b + e * e );
+                count += r2 > 0 && r2 < H_over_dx * H_over_dx ? 1 : 0;
+            }
+    return count;
+}
+
 } // namespace pfsph

@@ -1186,17 +1186,7 @@ class PcisphSolver
         _relaxation = Scalar( std::min( 0.5, 1.6 / _jacobi_spectrum ) );
 
         // lattice sites within the interaction radius, for interaction_time_bound()
-        const double range = double( _H ) / dx;
-        const int n = static_cast<int>( range );
-        const int nz = Dim == 3 ? n : 0;
-        _interaction_sites = 0;
-        for ( int a = -n; a <= n; ++a )
-            for ( int b = -n; b <= n; ++b )
-                for ( int e = -nz; e <= nz; ++e )
-                {
-                    const double r2 = double( a * a + b * b + e * e );
-                    _interaction_sites += r2 > 0 && r2 < range * range ? 1 : 0;
-                }
+        _interaction_sites = lattice_sites_within( Dim, double( _H ) / dx );
     }
 
     execution_space _space;
