@@ -354,6 +354,55 @@ TEST( Calibration, BadInputsThrow )
     expect_invalid( [&] { pfsph::kernel_shape_from_id( "wendland" ); }, "\"wendland\"" );
 }
 
+// The measured contact-angle maps: monotone, through their own points, inverse of each other,
+// closed by the mean-field ends; settings without one keep Eq. (21).
+TEST( Calibration, MeasuredContactAngleMaps )
+{
+    for ( const pfsph::MeasuredContactAngles& e : pfsph::measured_contact_angle_table )
+    {
+        ASSERT_GE( e.points, 2 );
+        ASSERT_LE( e.points, 12 );
+        for ( int i = 0; i < e.points; ++i )
+        {
+            EXPECT_GT( e.ratio[i], i == 0 ? 0.0 : e.ratio[i - 1] );
+            EXPECT_LT( e.theta[i], i == 0 ? 180.0 : e.theta[i - 1] );
+        }
+        EXPECT_LT( e.ratio[e.points - 1], 1.0 );
+        EXPECT_GT( e.theta[e.points - 1], 0.0 );
+        const pfsph::SurfaceTensionModel m( e.dim, e.shape, 1e-4, e.k, e.h_over_dx, false,
+                                            e.kernel );
+        EXPECT_EQ( m.contact_angle_source(), pfsph::ContactAngleSource::measured );
+        for ( int i = 0; i < e.points; ++i )
+        {
+            EXPECT_NEAR( m.contact_angle_for( e.ratio[i] ), e.theta[i], 1e-9 );
+            EXPECT_NEAR( m.adhesion_ratio_for( e.theta[i] ), e.ratio[i], 1e-12 );
+        }
+        EXPECT_NEAR( m.contact_angle_for( 0.0 ), 180.0, 1e-9 );
+        EXPECT_NEAR( m.contact_angle_for( 1.0 ), 0.0, 1e-6 );
+        double previous = 1.0;
+        for ( double theta = 5.0; theta < 180.0; theta += 5.0 )
+        {
+            const double r = m.adhesion_ratio_for( theta );
+            EXPECT_LT( r, previous ) << theta;
+            EXPECT_NEAR( m.contact_angle_for( r ), theta, 1e-9 ) << theta;
+            previous = r;
+        }
+    }
+    // the default setting has no map: Eq. (21) both ways
+    const pfsph::SurfaceTensionModel d( 2, pfsph::ForceShape::cosine, 1e-4 );
+    EXPECT_EQ( d.contact_angle_source(), pfsph::ContactAngleSource::mean_field );
+    for ( double theta : { 30.0, 90.0, 150.0 } )
+    {
+        const double r = d.adhesion_ratio_for( theta );
+        EXPECT_NEAR( r, pfsph::adhesion_for_contact_angle( theta, 1.0 ), 1e-12 );
+        EXPECT_NEAR( d.contact_angle_for( r ), theta, 1e-9 );
+    }
+    for ( double theta : { 0.0, 180.0, -1.0, std::nan( "" ) } )
+        expect_invalid( [&] { (void)d.adhesion_ratio_for( theta ); }, "(0, 180)" );
+    for ( double r : { -0.1, 1.1, std::nan( "" ) } )
+        expect_invalid( [&] { (void)d.contact_angle_for( r ); }, "[0, 1]" );
+}
+
 TEST( Calibration, ShapeIdsRoundTrip )
 {
     for ( auto s : { pfsph::ForceShape::cosine, pfsph::ForceShape::akinci } )

@@ -409,7 +409,14 @@ TEST_P( SceneTest, InteractionFromPhysicalTargets )
     EXPECT_NEAR(
         model.interfacial_tension( c_w, 1000.0, c_o, 800.0, spec.coefficient( oil, water ) ), 0.04,
         1e-12 );
-    EXPECT_NEAR( pfsph::contact_angle_degrees( c_w, spec.coefficient( water, wall ) ), 60.0, 1e-9 );
+    // the angle through the setting's measured map (2D) or Eq. (21) (3D: none measured)
+    EXPECT_NEAR( model.contact_angle_for( spec.coefficient( water, wall ) / c_w ), 60.0, 1e-9 );
+    EXPECT_EQ( spec.interaction.contact_angle_source, d == 2 ? "measured" : "mean_field" );
+    if ( d == 3 )
+    {
+        EXPECT_NEAR( pfsph::contact_angle_degrees( c_w, spec.coefficient( water, wall ) ), 60.0,
+                     1e-9 );
+    }
     EXPECT_DOUBLE_EQ( spec.coefficient( wall, water ), spec.coefficient( water, wall ) );
     EXPECT_DOUBLE_EQ( spec.coefficient( oil, wall ), 5.0 ); // given directly
     EXPECT_DOUBLE_EQ( spec.coefficient( wall, wall ), 0.0 );
@@ -425,10 +432,13 @@ TEST_P( SceneTest, InteractionFromPhysicalTargets )
     const pfsph::SceneSpec a = pfsph::parse_scene( angle_only, source );
     EXPECT_TRUE( a.interaction.lambda_source.empty() );
     EXPECT_DOUBLE_EQ( a.coefficient( 0, 1 ), 1.0 ); // c_aa (1 + cos 90) / 2
+    EXPECT_EQ( a.interaction.contact_angle_source, "mean_field" );
     // the default k is the calibration table's, so the default setting is "measured"
     json plain = base_scene( d );
     plain["interaction"] = { { "force", "cosine" }, { "surface_tension", { { "water", 0.07 } } } };
-    EXPECT_EQ( pfsph::parse_scene( plain, source ).interaction.lambda_source, "measured" );
+    const pfsph::SceneSpec p = pfsph::parse_scene( plain, source );
+    EXPECT_EQ( p.interaction.lambda_source, "measured" );
+    EXPECT_TRUE( p.interaction.contact_angle_source.empty() );
 }
 
 TEST_P( SceneTest, PhysicalTargetErrors )

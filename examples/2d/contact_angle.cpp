@@ -1,8 +1,10 @@
 //! 2D static contact angle (VALIDATION.md item 7): a drop of fluid a in void on a flat wall,
-//! no gravity. The adhesion c_wa comes from pfsph::adhesion_for_contact_angle (Eq. 21 inverse,
-//! c_wa = c_aa (1 + cos theta) / 2); the angle is measured from the cap,
+//! no gravity. The adhesion c_wa comes from the setting's measured map or Eq. (21) (c_wa = c_aa
+//! (1 + cos theta) / 2; see --eq21 below); the angle is measured from the cap,
 //! tan(theta / 2) = height / base half-width, averaged over the last third of the run, and
-//! (theta_fit) from a circle fitted to the outline above y = 2 dx (fitted_angle).
+//! (theta_fit) from a circle fitted to the outline above y = 2 dx (fitted_angle), and
+//! (theta_fit_H) from the outline above y = H, the wall's force range: the macroscopic angle,
+//! away from the layers the wall potential shapes (a foot or precursor film).
 //!
 //! Wall: a half-space of solid particles on the fluid's lattice (top layer dx below the first
 //! fluid layer, wall surface y = 0 midway), max(3, ceil(H / dx)) layers, SolidVolume::rest
@@ -13,8 +15,15 @@
 //!
 //! Usage: contact_angle [--angles 30,60,90,120,150] [--n 20,30] [--tc 12] [--oh 0.1] [--once]
 //!                      [--kernel cubic|wendland] [--anneal 0] [--shift D] [--shift-v]
-//!                      [--support 2] [--k K] [--force cosine|akinci]
+//!                      [--support 2] [--k K] [--force cosine|akinci] [--eq21] [--adhesion r,...]
+//!                      [--start square|disc]
+//! The adhesion: SurfaceTensionModel::adhesion_ratio_for (the setting's measured map where
+//! calibration.hpp has one, else Eq. 21); --eq21 forces Eq. (21); --adhesion gives c_wa / c_aa
+//! for each angle of --angles (same order): the runs that measure a setting's map.
 //! --support sets h / dx (the wall gets max(3, ceil(H / dx)) layers).
+//! --start disc starts from the lattice sites of a disc of the same area touching the wall
+//! (every target reached by spreading) instead of the n x n square (cap angle 127 degrees:
+//! targets above about 125 degrees are reached by receding): the hysteresis check.
 //! --shift D: particle shifting (PcisphConfig::particle_shifting), --shift-v with its velocity
 //! correction.
 
@@ -36,7 +45,9 @@ using V = pfsph::Vec<2, double>;
 struct Result
 {
     double theta = 0, theta_sd = 0, height = 0, half_width = 0, wall = 0;
-    double theta_fit = 0; //!< from a circle fitted to the outline above y = 2 dx
+    double theta_fit = 0;      //!< from a circle fitted to the outline above y = 2 dx
+    double theta_fit_H = 0;    //!< the same above y = H
+    double adhesion_ratio = 0; //!< c_wa / c_aa used
     int particles = 0;
     long long steps = 0;
     double max_speed = 0;
@@ -62,11 +73,11 @@ void cap( const std::vector<V>& x, double dx, double& height, double& half_width
 }
 
 //! Contact angle (degrees) of a circle fitted to the drop's outline away from the wall: the
-//! outermost particle of each of 90 angular sectors around the centroid, those above y = 2 dx
+//! outermost particle of each of 90 angular sectors around the centroid, those above y_min
 //! (the first layers next to the wall excluded), fitted by least squares to
 //! x^2 + y^2 + a x + b y + c = 0 (Kasa); with centre height y_c and radius R_c the circle meets
 //! the wall (y = 0) at cos theta = -y_c / R_c. Returns 0 if the fit fails.
-double fitted_angle( const std::vector<V>& x, double dx )
+double fitted_angle( const std::vector<V>& x, double y_min )
 {
     double cx = 0, cy = 0;
     for ( const V& p : x )
@@ -94,7 +105,7 @@ double fitted_angle( const std::vector<V>& x, double dx )
     int used = 0;
     for ( int k = 0; k < sectors; ++k )
     {
-        if ( best[k] < 0 || outer[k][1] < 2 * dx )
+        if ( best[k] < 0 || outer[k][1] < y_min )
             continue;
         const double px = outer[k][0], py = outer[k][1];
         const double row[4] = { px, py, 1.0, -( px * px + py * py ) };
@@ -132,7 +143,7 @@ double fitted_angle( const std::vector<V>& x, double dx )
 
 //! Runs one drop of n x n particles with target angle theta_target.
 template <template <int, class> class Kernel, class Force = pfsph::CosineForce>
-Result run( double theta_target, int n, const st::Options& o )
+Result run( double theta_target, double adhesion_ratio, int n, const st::Options& o )
 {
     using Solver = SolverWith<Kernel, Force>;
     Result out;
@@ -146,7 +157,11 @@ Result run( double theta_target, int n, const st::Options& o )
     const int layers =
         std::max( 3, static_cast<int>( std::ceil( model.interaction_radius() / dx - 1e-9 ) ) );
     const double c_aa = model.cohesion_for( sigma, rho );
-    const double c_wa = pfsph::adhesion_for_contact_angle( theta_target, c_aa );
+    const double c_wa = adhesion_ratio > 0 ? adhesion_ratio * c_aa
+                        : o.has( "--eq21" )
+                            ? pfsph::adhesion_for_contact_angle( theta_target, c_aa )
+                            : model.adhesion_ratio_for( theta_target ) * c_aa;
+    out.adhesion_ratio = c_wa / c_aa;
     const double R0 = n * dx / std::sqrt( pfsph::pi<double> ); // radius of the free drop
     const double tc = std::sqrt( rho * R0 * R0 * R0 / sigma );
 
@@ -173,13 +188,31 @@ Result run( double theta_target, int n, const st::Options& o )
 
     std::vector<V> x, v, xs;
     std::vector<int> ph, phs;
-    for ( int j = 0; j < n; ++j )
-        for ( int i = 0; i < n; ++i )
-        {
-            x.push_back( V{ { ( i - 0.5 * ( n - 1 ) ) * dx, ( j + 0.5 ) * dx } } );
-            v.push_back( V::zero() );
-            ph.push_back( 0 );
-        }
+    if ( o.text( "--start", "square" ) == "disc" )
+    {
+        // the lattice sites within R0 of (0, R0): a disc touching the wall (contact angle near
+        // 180 degrees), so that every target is reached by spreading
+        const int m = static_cast<int>( std::ceil( R0 / dx ) ) + 1;
+        for ( int j = 0; j <= 2 * m; ++j )
+            for ( int i = -m; i <= m; ++i )
+            {
+                const V p{ { i * dx, ( j + 0.5 ) * dx } };
+                if ( p[0] * p[0] + ( p[1] - R0 ) * ( p[1] - R0 ) < R0 * R0 )
+                {
+                    x.push_back( p );
+                    v.push_back( V::zero() );
+                    ph.push_back( 0 );
+                }
+            }
+    }
+    else
+        for ( int j = 0; j < n; ++j )
+            for ( int i = 0; i < n; ++i )
+            {
+                x.push_back( V{ { ( i - 0.5 * ( n - 1 ) ) * dx, ( j + 0.5 ) * dx } } );
+                v.push_back( V::zero() );
+                ph.push_back( 0 );
+            }
     const int half_cells = static_cast<int>( half / dx );
     for ( int l = 0; l < layers; ++l )
         for ( int i = -half_cells; i < half_cells; ++i )
@@ -188,10 +221,11 @@ Result run( double theta_target, int n, const st::Options& o )
             phs.push_back( 1 );
         }
     solver.set_particles( x, v, ph, xs, phs );
-    out.particles = n * n;
+    out.particles = static_cast<int>( x.size() );
 
     const double t_end = o.number( "--tc", 12.0 ) * tc;
     double sum = 0, sum2 = 0, weight = 0, hs = 0, ws = 0, fit_sum = 0, fit_weight = 0;
+    double fit_h_sum = 0, fit_h_weight = 0;
     // --anneal A: random velocity kicks of A u_c (u_c = sqrt(sigma / (rho R0))), every 50 steps,
     // decaying linearly to zero at 0.6 t_end: a "temperature" that lets a drop held by the
     // particle packing (soft-solid yield) move on towards equilibrium.
@@ -226,11 +260,17 @@ Result run( double theta_target, int n, const st::Options& o )
             const auto s = st::snapshot( solver );
             double hgt = 0, hw = 0;
             cap( s.x, dx, hgt, hw );
-            const double fit = fitted_angle( s.x, dx );
+            const double fit = fitted_angle( s.x, 2 * dx );
             if ( fit > 0 )
             {
                 fit_sum += r.dt * fit;
                 fit_weight += r.dt;
+            }
+            const double fit_h = fitted_angle( s.x, model.interaction_radius() );
+            if ( fit_h > 0 )
+            {
+                fit_h_sum += r.dt * fit_h;
+                fit_h_weight += r.dt;
             }
             if ( hw > 0 )
             {
@@ -245,6 +285,7 @@ Result run( double theta_target, int n, const st::Options& o )
     }
     out.wall = clock.seconds();
     out.theta_fit = fit_weight > 0 ? fit_sum / fit_weight : 0;
+    out.theta_fit_H = fit_h_weight > 0 ? fit_h_sum / fit_h_weight : 0;
     if ( weight > 0 )
     {
         out.theta = sum / weight;
@@ -263,6 +304,14 @@ int main( int argc, char** argv )
     const st::Options o{ argc, argv };
     const auto angles = o.numbers( "--angles", "30,60,90,120,150" );
     const auto sizes = o.numbers( "--n", "20,30" );
+    const auto adhesion = o.numbers( "--adhesion", "" );
+    if ( !adhesion.empty() && adhesion.size() != angles.size() )
+    {
+        std::fprintf( stderr,
+                      "contact_angle: --adhesion needs one ratio per angle (%zu), got %zu\n",
+                      angles.size(), adhesion.size() );
+        return 2;
+    }
     std::printf(
         "# 2D contact angle, %s force, kernel %s, k = %g (0: default %.4f), h = %g dx, "
         "double, %s; "
@@ -270,42 +319,49 @@ int main( int argc, char** argv )
         "max(3, ceil(H / dx)) layers on the fluid lattice, SolidVolume::rest, free slip; no "
         "gravity; Oh = %g, "
         "%g t_c of the free drop, theta averaged over the last third; anneal %g u_c; shifting "
-        "D = %g%s\n",
+        "D = %g%s; start %s\n",
         o.text( "--force", "cosine" ).c_str(), o.text( "--kernel", "cubic" ).c_str(),
         o.number( "--k", 0.0 ), pfsph::default_interaction_radius_factor<2>(),
         o.number( "--support", 2.0 ), o.has( "--once" ) ? "once_per_step" : "per_iteration",
         o.number( "--oh", 0.1 ), o.number( "--tc", 12.0 ), o.number( "--anneal", 0.0 ),
-        o.number( "--shift", 0.0 ), o.has( "--shift-v" ) ? " with velocity correction" : "" );
+        o.number( "--shift", 0.0 ), o.has( "--shift-v" ) ? " with velocity correction" : "",
+        o.text( "--start", "square" ).c_str() );
     std::printf(
         "# target  n(drop n x n)  R0/dx  c_wa/c_aa  theta[deg]  sd[deg]  error[deg]  "
-        "height/dx  halfwidth/dx  umax/uc  steps  wall[s]  theta_fit[deg]  fit_error[deg]\n" );
-    int met = 0, total = 0;
-    double worst = 0;
+        "height/dx  halfwidth/dx  umax/uc  steps  wall[s]  theta_fit[deg]  fit_error[deg]  "
+        "theta_fit_H[deg]  fit_H_error[deg]\n" );
+    int met = 0, met_fit_h = 0, total = 0;
+    double worst = 0, worst_fit_h = 0;
     for ( double n : sizes )
-        for ( double th : angles )
+        for ( std::size_t a = 0; a < angles.size(); ++a )
         {
+            const double th = angles[a];
+            const double ratio = adhesion.empty() ? -1.0 : adhesion[a];
             const bool wendland = o.text( "--kernel", "cubic" ) == "wendland";
             const int nn = static_cast<int>( n );
             const Result r =
                 o.text( "--force", "cosine" ) == "akinci"
-                    ? ( wendland ? run<pfsph::WendlandC2, pfsph::AkinciForce>( th, nn, o )
-                                 : run<pfsph::CubicSpline, pfsph::AkinciForce>( th, nn, o ) )
-                    : ( wendland ? run<pfsph::WendlandC2>( th, nn, o )
-                                 : run<pfsph::CubicSpline>( th, nn, o ) );
+                    ? ( wendland ? run<pfsph::WendlandC2, pfsph::AkinciForce>( th, ratio, nn, o )
+                                 : run<pfsph::CubicSpline, pfsph::AkinciForce>( th, ratio, nn, o ) )
+                    : ( wendland ? run<pfsph::WendlandC2>( th, ratio, nn, o )
+                                 : run<pfsph::CubicSpline>( th, ratio, nn, o ) );
             const double err = r.theta - th;
             std::printf( "%8.1f %14d %6.1f %10.4f %11.2f %8.2f %11.2f %10.2f %13.2f %8.3f %6lld "
-                         "%8.1f %14.2f "
-                         "%14.2f %s\n",
-                         th, int( n ), n / std::sqrt( pfsph::pi<double> ),
-                         0.5 * ( 1 + std::cos( th * pfsph::pi<double> / 180 ) ), r.theta,
-                         r.theta_sd, err, r.height / 1e-4, r.half_width / 1e-4, r.max_speed,
-                         r.steps, r.wall, r.theta_fit, r.theta_fit - th,
-                         r.blown_up ? "BLOWN UP" : "" );
+                         "%8.1f %14.2f %14.2f %16.2f %16.2f %s\n",
+                         th, int( n ), n / std::sqrt( pfsph::pi<double> ), r.adhesion_ratio,
+                         r.theta, r.theta_sd, err, r.height / 1e-4, r.half_width / 1e-4,
+                         r.max_speed, r.steps, r.wall, r.theta_fit, r.theta_fit - th, r.theta_fit_H,
+                         r.theta_fit_H - th, r.blown_up ? "BLOWN UP" : "" );
             std::fflush( stdout );
             ++total;
             met += ( !r.blown_up && std::fabs( err ) < 5.0 ) ? 1 : 0;
             worst = std::max( worst, std::fabs( err ) );
+            const double err_h = r.theta_fit_H - th;
+            met_fit_h += ( !r.blown_up && std::fabs( err_h ) < 5.0 ) ? 1 : 0;
+            worst_fit_h = std::max( worst_fit_h, std::fabs( err_h ) );
         }
-    std::printf( "# goal |error| < 5 deg: met for %d of %d, worst %.2f deg\n", met, total, worst );
+    std::printf( "# goal |error| < 5 deg: cap angle met for %d of %d, worst %.2f deg; circle fit "
+                 "above H met for %d of %d, worst %.2f deg\n",
+                 met, total, worst, met_fit_h, total, worst_fit_h );
     return 0;
 }

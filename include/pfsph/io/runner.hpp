@@ -380,6 +380,12 @@ class SceneRun
                           ? "measured for this force, kernel, k and h/dx"
                           : "the default setting's ratio: not measured for this setting" )
                  << ")\n";
+        if ( !_options.quiet && !_spec.interaction.contact_angle_source.empty() )
+            _out << "pfsph_run: contact angles designed by "
+                 << ( _spec.interaction.contact_angle_source == "measured"
+                          ? "the map measured for this force, kernel, k and h/dx"
+                          : "Eq. (21), (1 + cos theta) / 2: not measured for this setting" )
+                 << "\n";
 
         if ( _spec.output.vtk )
         {

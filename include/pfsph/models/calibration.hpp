@@ -51,6 +51,7 @@
 #include <pfsph/models/interaction_force.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <initializer_list>
 #include <sstream>
 #include <stdexcept>
@@ -75,13 +76,27 @@ inline const char* to_string( ForceShape s )
 
 //! The ForceShape whose to_string is id (the scene files' interaction.force); throws
 //! std::invalid_argument naming id otherwise.
-inline ForceShape force_shape_from_id( const std::string& id )
+namespace detail
 {
-    for ( ForceShape s : { ForceShape::cosine, ForceShape::akinci } )
+//! The shape among `shapes` whose to_string is id; throws naming id and the choices otherwise.
+template <class Shape>
+Shape shape_from_id( const std::string& id, std::initializer_list<Shape> shapes, const char* what )
+{
+    std::string expected;
+    for ( Shape s : shapes )
+    {
         if ( id == to_string( s ) )
             return s;
-    throw std::invalid_argument( "pfsph: unknown force shape \"" + id +
-                                 "\" (expected \"cosine\" | \"akinci\")" );
+        expected += ( expected.empty() ? "\"" : " | \"" ) + std::string( to_string( s ) ) + "\"";
+    }
+    throw std::invalid_argument( "pfsph: unknown " + std::string( what ) + " \"" + id +
+                                 "\" (expected " + expected + ")" );
+}
+} // namespace detail
+
+inline ForceShape force_shape_from_id( const std::string& id )
+{
+    return detail::shape_from_id( id, { ForceShape::cosine, ForceShape::akinci }, "force shape" );
 }
 
 //! ForceShape of a force functor (compile-time error for shapes without one).
@@ -116,11 +131,8 @@ inline const char* to_string( KernelShape s )
 //! std::invalid_argument naming id otherwise.
 inline KernelShape kernel_shape_from_id( const std::string& id )
 {
-    for ( KernelShape s : { KernelShape::cubic_spline, KernelShape::wendland_c2 } )
-        if ( id == to_string( s ) )
-            return s;
-    throw std::invalid_argument( "pfsph: unknown kernel \"" + id +
-                                 "\" (expected \"cubic_spline\" | \"wendland_c2\")" );
+    return detail::shape_from_id( id, { KernelShape::cubic_spline, KernelShape::wendland_c2 },
+                                  "kernel" );
 }
 
 //! KernelShape of a kernel class template (compile-time error for kernels without one).
@@ -297,17 +309,29 @@ enum class LambdaSource
     given             //!< a ratio the caller measured (SurfaceTensionModel::with_ratio)
 };
 
-//! The table entry for (dim, shape, k, h/dx, kernel), or nullptr. k and h/dx match within 1e-6.
-inline const MeasuredLambda* find_measured_lambda( int dim, ForceShape shape, double k,
-                                                   double h_over_dx,
-                                                   KernelShape kernel = KernelShape::cubic_spline )
+namespace detail
 {
-    for ( const MeasuredLambda& e : measured_lambda_table )
+//! The entry of a measured table for (dim, shape, k, h/dx, kernel), or nullptr; k and h/dx
+//! match within 1e-6.
+template <class Entry, std::size_t N>
+const Entry* find_setting( const Entry ( &table )[N], int dim, ForceShape shape, double k,
+                           double h_over_dx, KernelShape kernel )
+{
+    for ( const Entry& e : table )
         if ( e.dim == dim && e.shape == shape && e.kernel == kernel &&
              std::fabs( e.k - k ) < 1e-6 * e.k &&
              std::fabs( e.h_over_dx - h_over_dx ) < 1e-6 * e.h_over_dx )
             return &e;
     return nullptr;
+}
+} // namespace detail
+
+//! The table entry for (dim, shape, k, h/dx, kernel), or nullptr. k and h/dx match within 1e-6.
+inline const MeasuredLambda* find_measured_lambda( int dim, ForceShape shape, double k,
+                                                   double h_over_dx,
+                                                   KernelShape kernel = KernelShape::cubic_spline )
+{
+    return detail::find_setting( measured_lambda_table, dim, shape, k, h_over_dx, kernel );
 }
 
 //! The measured ratio for (dim, shape) at the default k, h = 2 dx, cubic spline (used as the
@@ -319,6 +343,57 @@ inline double measured_ratio( int dim, ForceShape shape )
             return e.ratio;
     return 1.0;
 }
+
+//! A setting's measured map from the adhesion ratio c_wa / c_aa to the static contact angle of
+//! a drop of fluid a in void on the lattice wall of the file comment (on the fluid's lattice,
+//! max(3, ceil(H / dx)) layers, SolidVolume::rest), no gravity. Measured with
+//! examples/2d/contact_angle.cpp (a square of n x n particles, c_aa from the lambda table,
+//! 12 capillary times at Oh = 0.1, the angle of a circle fitted to the outline above y = H:
+//! the macroscopic angle, away from the layers the wall potential shapes). Points in increasing
+//! ratio; SurfaceTensionModel closes the map with the mean-field ends (ratio 0: 180 degrees;
+//! ratio 1: 0 degrees, the wall acting as the fluid itself) and interpolates cos(theta)
+//! linearly in the ratio between points.
+struct MeasuredContactAngles
+{
+    int dim;
+    ForceShape shape;
+    double k;         //!< interaction_radius_factor of the measurement
+    double h_over_dx; //!< support_factor of the measurement
+    KernelShape kernel;
+    double r0_over_H; //!< radius of the free drop R0 = n dx / sqrt(pi) over H
+    int points;
+    double ratio[12]; //!< c_wa / c_aa, increasing
+    double theta[12]; //!< measured angle (degrees) at ratio[i], decreasing
+};
+
+//! docs/PAIRWISE_FORCE.md 6h: Akinci with Wendland C2, h = 3 dx, k = 2 (the setting of the
+//! slope-fitted lambda entry), n = 72 (R0 / H = 6.8).
+inline constexpr MeasuredContactAngles measured_contact_angle_table[] = {
+    { 2,
+      ForceShape::akinci,
+      2.0,
+      3.0,
+      KernelShape::wendland_c2,
+      6.77,
+      9,
+      { 0.0669873, 0.1034, 0.25, 0.278, 0.5, 0.7035, 0.75, 0.904, 0.9330127 },
+      { 160.29, 150.47, 124.42, 120.29, 89.26, 59.62, 52.26, 28.71, 22.76 } },
+};
+
+//! The measured contact-angle map for (dim, shape, k, h/dx, kernel), or nullptr.
+inline const MeasuredContactAngles*
+find_measured_contact_angles( int dim, ForceShape shape, double k, double h_over_dx,
+                              KernelShape kernel = KernelShape::cubic_spline )
+{
+    return detail::find_setting( measured_contact_angle_table, dim, shape, k, h_over_dx, kernel );
+}
+
+//! Where a contact-angle design came from.
+enum class ContactAngleSource
+{
+    measured,  //!< measured_contact_angle_table has this setting
+    mean_field //!< Eq. (21): c_wa / c_aa = (1 + cos theta) / 2
+};
 
 //! The surface-tension calibration of one setup: dimension, force shape, lattice spacing dx,
 //! support h = support_factor dx and interaction radius H = k h, SPH kernel (for the measured
@@ -373,6 +448,7 @@ class SurfaceTensionModel
             _source = LambdaSource::mean_field_ratio;
         }
         _lambda = _ratio * _mean_field;
+        _angles = find_measured_contact_angles( dim, shape, _k, support_factor, kernel );
         if ( !( _lambda > 0.0 ) )
             detail::calibration_error( std::string( "force shape " ) + to_string( shape ) +
                                        " gives no net cohesion (lambda <= 0)" );
@@ -406,6 +482,39 @@ class SurfaceTensionModel
     double mean_field() const { return _mean_field; } //!< mean-field lambda at this H
     double ratio() const { return _ratio; }           //!< lambda / mean field
     LambdaSource source() const { return _source; }
+    ContactAngleSource contact_angle_source() const
+    {
+        return _angles ? ContactAngleSource::measured : ContactAngleSource::mean_field;
+    }
+
+    //! c_wa / c_aa giving the contact angle theta (degrees, in (0, 180)) of fluid a in void on
+    //! the lattice wall: this setting's measured map where the table has one, else Eq. (21).
+    double adhesion_ratio_for( double theta_degrees ) const
+    {
+        if ( !std::isfinite( theta_degrees ) || !( theta_degrees > 0.0 && theta_degrees < 180.0 ) )
+        {
+            std::ostringstream m;
+            m << "contact angle must lie in (0, 180) degrees, got " << theta_degrees;
+            detail::calibration_error( m.str() );
+        }
+        const double target = std::cos( theta_degrees * pi<double> / 180.0 );
+        return _angles ? along_map( target, 1 ) : 0.5 * ( 1.0 + target );
+    }
+
+    //! The contact angle (degrees) of fluid a in void on the lattice wall for c_wa / c_aa =
+    //! ratio in [0, 1]: the inverse of adhesion_ratio_for.
+    double contact_angle_for( double ratio ) const
+    {
+        if ( !std::isfinite( ratio ) || ratio < 0.0 || ratio > 1.0 )
+        {
+            std::ostringstream m;
+            m << "the adhesion ratio c_wa / c_aa must lie in [0, 1] for a contact angle, got "
+              << ratio;
+            detail::calibration_error( m.str() );
+        }
+        const double cosine = _angles ? along_map( ratio, 0 ) : 2.0 * ratio - 1.0;
+        return std::acos( std::max( -1.0, std::min( 1.0, cosine ) ) ) * 180.0 / pi<double>;
+    }
 
     //! c_aa giving surface tension sigma of fluid a (rest density rho_a) against void.
     double cohesion_for( double sigma, double rho_a ) const
@@ -480,12 +589,37 @@ class SurfaceTensionModel
     }
 
   private:
+    //! Coordinate `which` (0: c_wa / c_aa, 1: cos theta) of node i of the measured map closed
+    //! by its mean-field ends: (0, -1), the measured points, (1, 1).
+    double map_node( int i, int which ) const
+    {
+        if ( i == 0 )
+            return which == 0 ? 0.0 : -1.0;
+        if ( i > _angles->points )
+            return 1.0;
+        return which == 0 ? _angles->ratio[i - 1]
+                          : std::cos( _angles->theta[i - 1] * pi<double> / 180.0 );
+    }
+
+    //! The map, piecewise linear between nodes, read from coordinate `from` to the other one.
+    double along_map( double value, int from ) const
+    {
+        const int to = 1 - from, last = _angles->points + 1;
+        int i = 1;
+        while ( i < last && value > map_node( i, from ) )
+            ++i;
+        const double t =
+            ( value - map_node( i - 1, from ) ) / ( map_node( i, from ) - map_node( i - 1, from ) );
+        return map_node( i - 1, to ) + t * ( map_node( i, to ) - map_node( i - 1, to ) );
+    }
+
     int _dim;
     ForceShape _shape;
     KernelShape _kernel;
     double _spacing, _support_factor, _k = 0, _H = 0;
     double _mean_field = 0, _ratio = 1, _lambda = 0;
     LambdaSource _source = LambdaSource::measured;
+    const MeasuredContactAngles* _angles = nullptr;
 };
 
 // ---- the two directions as free functions ---------------------------------------------------
@@ -516,18 +650,7 @@ inline int lattice_neighbours( int dim, double H_over_dx )
 {
     detail::require_dim( dim );
     detail::require_positive( H_over_dx, "H / dx" );
-    const int reach = static_cast<int>( H_over_dx );
-    int count = 0;
-    const int kz = dim == 3 ? reach : 0;
-    for ( int a = -reach; a <= reach; ++a )
-        for ( int b = -reach; b <= reach; ++b )
-            for ( int e = -kz; e <= kz; ++e )
-            {
-                const double r2 = double( a * a + b * b + e * e );
-                if ( r2 > 0 && r2 < H_over_dx * H_over_dx )
-                    ++count;
-            }
-    return count;
+    return lattice_sites_within( dim, H_over_dx );
 }
 
 //! Largest time step the pair forces allow: dt <= safety sqrt(dx / (N_H c m)), c the largest

@@ -243,10 +243,13 @@ inline void design_interaction( SceneSpec& spec, const ObjectReader& reader,
             if ( !( cohesion( a ) > 0 ) )
                 pairs.fail( item.key(), "expected the fluid to have a cohesion first (a "
                                         "surface_tension or a coefficient \"<fluid>-<fluid>\")" );
-            // Eq. (21) for the lattice wall of at least H / dx layers (calibration.hpp)
-            set( pairs, item.key(), a, w,
-                 pfsph::adhesion_for_contact_angle( theta, cohesion( a ) ) );
+            // the setting's measured map, else Eq. (21), for the lattice wall of at least
+            // H / dx layers (calibration.hpp)
+            set( pairs, item.key(), a, w, model.adhesion_ratio_for( theta ) * cohesion( a ) );
         }
+        interaction.contact_angle_source =
+            model.contact_angle_source() == pfsph::ContactAngleSource::measured ? "measured"
+                                                                                : "mean_field";
     }
 }
 

@@ -122,6 +122,9 @@ struct InteractionSpec
     //! times the default setting's ratio, not validated); empty without targets.
     double lambda_ratio = 0.0;
     std::string lambda_source;
+    //! With `contact_angle` targets: "measured" (the setting's measured map from adhesion to
+    //! angle, calibration.hpp) or "mean_field" (Eq. 21); empty without them.
+    std::string contact_angle_source;
     FilterSpec filter;
 };
 
