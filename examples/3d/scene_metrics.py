@@ -7,6 +7,7 @@ binary VTK XML as the runner writes them), diagnostics.csv and summary.json; sta
   scene_metrics.py sauce DIR [--ball 0.018] [--dx 0.001]
   scene_metrics.py cube DIR [--dx 0.0004] [--before 0.04]
   scene_metrics.py jet DIR [--dx 0.0001] [--nozzle-radius 0.0004] [--min 50]
+  scene_metrics.py sessile DIR [--above 0.0006]
 
 crown, per frame: splash height (max z of the fluid) above the pool surface, rim radius (mean
 distance from the impact axis of the fluid more than 2 dx above the pool), detached pieces
@@ -24,6 +25,10 @@ detached one with its particles, equivalent radius (3 N dx^3 / 4 pi)^(1/3) over 
 sphericity (sqrt of smallest / largest eigenvalue of its position covariance) and height; then
 the count and mean radius of the detached pieces at the end, against Rayleigh-Plateau's drop of
 1.89 nozzle radii (wavelength 9.02 radii).
+sessile (2D, scenes/sessile_drop_2d*.json; the wall surface at y = 0), per frame: the contact angle of
+a circle fitted (Kasa least squares) to the outermost particle of each of 90 sectors around the
+centroid, those above y = --above (the wall's force range H, so the foot the wall pulls out is left
+out; examples/2d/contact_angle.cpp's theta_fit_H), then the mean over the last third of the frames.
 """
 import base64, csv, glob, json, math, os, struct, sys, zlib
 
@@ -164,6 +169,63 @@ def jet(dx, nozzle, least, times, frames):
                   max(d[1] for d in desc), sum(d[2] for d in desc) / len(desc), min(d[2] for d in desc)))
 
 
+def solve3(m):
+    """Gauss-Jordan on the 3 x 4 augmented matrix m; None if singular."""
+    for i in range(3):
+        if abs(m[i][i]) < 1e-300:
+            return None
+        piv = m[i][i]
+        m[i] = [v / piv for v in m[i]]
+        for r in range(3):
+            if r != i:
+                f = m[r][i]
+                m[r] = [a - f * b for a, b in zip(m[r], m[i])]
+    return [m[i][3] for i in range(3)]
+
+
+def contact_angle(x, above, sectors=90):
+    """Angle (degrees) where the circle fitted to the outline above y = above meets y = 0."""
+    cx = sum(p[0] for p in x) / len(x)
+    cy = sum(p[1] for p in x) / len(x)
+    outer = {}
+    for p in x:
+        r = math.hypot(p[0] - cx, p[1] - cy)
+        k = min(sectors - 1, int((math.atan2(p[1] - cy, p[0] - cx) + math.pi) / (2 * math.pi) * sectors))
+        if r > outer.get(k, (-1, None))[0]:
+            outer[k] = (r, p)
+    m = [[0.0] * 4 for _ in range(3)]
+    used = 0
+    for r, p in outer.values():
+        if p[1] < above:
+            continue
+        row = (p[0], p[1], 1.0, -(p[0] * p[0] + p[1] * p[1]))
+        for i in range(3):
+            for j in range(4):
+                m[i][j] += row[i] * row[j]
+        used += 1
+    sol = solve3(m) if used >= 5 else None
+    if sol is None:
+        return float('nan')
+    a, b, c = sol
+    rc2 = 0.25 * (a * a + b * b) - c
+    if rc2 <= 0:
+        return float('nan')
+    return math.degrees(math.acos(max(-1.0, min(1.0, 0.5 * b / math.sqrt(rc2)))))
+
+
+def sessile(above, times, frames):
+    print('#  t[s]  theta[deg]  particles')
+    angles = []
+    for f, path in enumerate(frames):
+        x = read_points(path)
+        theta = contact_angle(x, above)
+        print('%7.4f %11.2f %10d' % (times[f] if f < len(times) else float('nan'), theta, len(x)))
+        if 3 * f >= 2 * (len(frames) - 1):
+            angles.append(theta)
+    print('# contact angle over the last third of the frames: %.2f deg (%d frames, fit above y = %g)' % (
+        sum(angles) / len(angles), len(angles), above))
+
+
 def option(name, default):
     return sys.argv[sys.argv.index(name) + 1] if name in sys.argv else default
 
@@ -178,7 +240,9 @@ def main():
     print('# %s: %s, %s fluid particles, %s steps, wall %.1f s, %.1f ms/step, status %s' % (
         run, summary.get('scene'), summary.get('particles', {}).get('fluid'), summary.get('steps'),
         summary.get('wall_time_s', 0), summary.get('ms_per_step', 0), summary.get('status')))
-    if what == 'jet':
+    if what == 'sessile':
+        sessile(float(option('--above', '0.0006')), times, frames)
+    elif what == 'jet':
         jet(float(option('--dx', '0.0001')), float(option('--nozzle-radius', '0.0004')),
             int(option('--min', '50')), times, frames)
     elif what == 'cube':
