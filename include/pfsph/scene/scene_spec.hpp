@@ -106,7 +106,8 @@ struct FilterSpec
 //! `"surface_tension": { "water": 0.0728 }` (fluid against void; N/m in 3D, N in 2D),
 //! `"interfacial_tension": { "oil-water": 0.03 }` (two fluids with a cohesion), and
 //! `"contact_angle": { "water-wall": 60 }` (degrees in (0, 180), the fluid on the solid in
-//! void, Eq. 21; assumes a wall of at least H / dx particle layers on the fluid lattice).
+//! void: the setting's measured map where calibration.hpp has one, else Eq. 21; assumes a wall
+//! of at least H / dx particle layers on the fluid lattice).
 //! A pair set twice is an error.
 struct InteractionSpec
 {
