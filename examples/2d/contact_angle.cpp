@@ -72,12 +72,9 @@ void cap( const std::vector<V>& x, double dx, double& height, double& half_width
     half_width = hi > lo ? 0.5 * ( hi - lo ) + 0.5 * dx : 0.0;
 }
 
-//! Contact angle (degrees) of a circle fitted to the drop's outline away from the wall: the
-//! outermost particle of each of 90 angular sectors around the centroid, those above y_min
-//! (the first layers next to the wall excluded), fitted by least squares to
-//! x^2 + y^2 + a x + b y + c = 0 (Kasa); with centre height y_c and radius R_c the circle meets
-//! the wall (y = 0) at cos theta = -y_c / R_c. Returns 0 if the fit fails.
-double fitted_angle( const std::vector<V>& x, double y_min )
+//! The outermost particle of each of 90 angular sectors around the centroid (empty sectors
+//! left out): the drop's outline, fitted by fitted_angle.
+std::vector<V> outline( const std::vector<V>& x )
 {
     double cx = 0, cy = 0;
     for ( const V& p : x )
@@ -100,14 +97,27 @@ double fitted_angle( const std::vector<V>& x, double y_min )
             outer[k] = p;
         }
     }
+    std::vector<V> points;
+    for ( int k = 0; k < sectors; ++k )
+        if ( best[k] >= 0 )
+            points.push_back( outer[k] );
+    return points;
+}
+
+//! Contact angle (degrees) of a circle fitted to the drop's outline (outline()) away from the
+//! wall: the outline points above y_min (the first layers next to the wall excluded), fitted by
+//! least squares to x^2 + y^2 + a x + b y + c = 0 (Kasa); with centre height y_c and radius R_c
+//! the circle meets the wall (y = 0) at cos theta = -y_c / R_c. Returns 0 if the fit fails.
+double fitted_angle( const std::vector<V>& outline, double y_min )
+{
     // normal equations of the linear fit in (a, b, c)
     double m[3][4] = {};
     int used = 0;
-    for ( int k = 0; k < sectors; ++k )
+    for ( const V& p : outline )
     {
-        if ( best[k] < 0 || outer[k][1] < y_min )
+        if ( p[1] < y_min )
             continue;
-        const double px = outer[k][0], py = outer[k][1];
+        const double px = p[0], py = p[1];
         const double row[4] = { px, py, 1.0, -( px * px + py * py ) };
         for ( int i = 0; i < 3; ++i )
             for ( int j = 0; j < 4; ++j )
@@ -188,6 +198,11 @@ Result run( double theta_target, double adhesion_ratio, int n, const st::Options
 
     std::vector<V> x, v, xs;
     std::vector<int> ph, phs;
+    auto add_fluid = [&]( const V& p ) {
+        x.push_back( p );
+        v.push_back( V::zero() );
+        ph.push_back( 0 );
+    };
     if ( o.text( "--start", "square" ) == "disc" )
     {
         // the lattice sites within R0 of (0, R0): a disc touching the wall (contact angle near
@@ -198,21 +213,13 @@ Result run( double theta_target, double adhesion_ratio, int n, const st::Options
             {
                 const V p{ { i * dx, ( j + 0.5 ) * dx } };
                 if ( p[0] * p[0] + ( p[1] - R0 ) * ( p[1] - R0 ) < R0 * R0 )
-                {
-                    x.push_back( p );
-                    v.push_back( V::zero() );
-                    ph.push_back( 0 );
-                }
+                    add_fluid( p );
             }
     }
     else
         for ( int j = 0; j < n; ++j )
             for ( int i = 0; i < n; ++i )
-            {
-                x.push_back( V{ { ( i - 0.5 * ( n - 1 ) ) * dx, ( j + 0.5 ) * dx } } );
-                v.push_back( V::zero() );
-                ph.push_back( 0 );
-            }
+                add_fluid( V{ { ( i - 0.5 * ( n - 1 ) ) * dx, ( j + 0.5 ) * dx } } );
     const int half_cells = static_cast<int>( half / dx );
     for ( int l = 0; l < layers; ++l )
         for ( int i = -half_cells; i < half_cells; ++i )
@@ -260,13 +267,14 @@ Result run( double theta_target, double adhesion_ratio, int n, const st::Options
             const auto s = st::snapshot( solver );
             double hgt = 0, hw = 0;
             cap( s.x, dx, hgt, hw );
-            const double fit = fitted_angle( s.x, 2 * dx );
+            const std::vector<V> edge = outline( s.x );
+            const double fit = fitted_angle( edge, 2 * dx );
             if ( fit > 0 )
             {
                 fit_sum += r.dt * fit;
                 fit_weight += r.dt;
             }
-            const double fit_h = fitted_angle( s.x, model.interaction_radius() );
+            const double fit_h = fitted_angle( edge, model.interaction_radius() );
             if ( fit_h > 0 )
             {
                 fit_h_sum += r.dt * fit_h;
