@@ -616,6 +616,18 @@ TEST_P( SceneTest, SolverParticleShifting )
     expect_error( scene, "solver.particle_shifting", "" );
 }
 
+TEST_P( SceneTest, InteractionSurfaceAreaMinimisation )
+{
+    json scene = base_scene( dim() );
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).interaction.surface_area_minimisation, 0.0 );
+    scene["interaction"] = { { "force", "akinci" }, { "surface_area_minimisation", 0.25 } };
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).interaction.surface_area_minimisation, 0.25 );
+    scene["interaction"]["surface_area_minimisation"] = -1.0;
+    expect_error( scene, "interaction.surface_area_minimisation", "a non-negative number" );
+    scene["interaction"]["surface_area_minimisation"] = "akinci";
+    expect_error( scene, "interaction.surface_area_minimisation", "got \"akinci\"" );
+}
+
 TEST_P( SceneTest, RemovedWarmStartIsAnError )
 {
     json scene = base_scene( dim() );

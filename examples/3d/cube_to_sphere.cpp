@@ -7,7 +7,9 @@
 //! with the anisotropic filter (eta = 0.2, s_min = 0.5 relative to the largest eigenvalue). Every
 //! variant gets the same designed sigma (c from calibration.hpp at its own k). Variant 6 is the
 //! paper's (b): the original cosine model with a large neighbourhood (SPH support h = 2.77 dx,
-//! force radius h). The paper's (e) (Akinci's surface-area minimisation) is not implemented.
+//! force radius h). Variant 7 is the paper's (e): the original Akinci force plus Akinci's
+//! curvature ("surface area minimisation") force with gamma = akinci_gamma( c_aa, H ), Akinci's
+//! one gamma for both terms (models/surface_area_minimisation.hpp).
 //!
 //! Metrics. Relaxed shape: sphericity = smallest / largest principal radius of the position
 //! covariance, and the outer-radius roughness (max - min) / mean over 48 solid-angle sectors.
@@ -17,7 +19,7 @@
 //! float precision, per_iteration evaluation.
 //!
 //! Usage: cube_to_sphere [--n 14] [--relax 4] [--fall 4] [--after 1.5] [--oh 0.05]
-//!                       [--variants 0,1,2,3,4,5,6]
+//!                       [--variants 0,1,2,3,4,5,6,7]
 
 #include "../surface_tension_common.hpp"
 
@@ -82,7 +84,7 @@ void neighbour_metrics( const std::vector<V>& x, double H, int few, double link,
 }
 
 template <class Force, class Filter>
-Metrics run( double k, double support, int n, const st::Options& o )
+Metrics run( double k, double support, bool curvature, int n, const st::Options& o )
 {
     using Solver = pfsph::PcisphSolver<3, Scalar, Kokkos::DefaultExecutionSpace, pfsph::CubicSpline,
                                        Force, Filter>;
@@ -103,6 +105,8 @@ Metrics run( double k, double support, int n, const st::Options& o )
     cfg.interaction_radius_factor = Scalar( model.k() );
     cfg.viscosity = Scalar( o.number( "--oh", 0.05 ) * std::sqrt( sigma * R / rho ) );
     cfg.solid_volume = pfsph::SolidVolume::rest;
+    if ( curvature )
+        cfg.surface_area_minimisation = Scalar( pfsph::akinci_gamma( c_aa, H ) );
     // 1 % of t_c; the solver bounds dt by the pair forces and the viscosity itself
     cfg.dt_max = Scalar( 1e-2 * tc );
     const double gap = o.number( "--fall", 4.0 ) * R; // between the sphere's bottom and the plane
@@ -199,24 +203,26 @@ int main( int argc, char** argv )
         o.number( "--fall", 4.0 ), o.number( "--after", 1.5 ) );
     std::printf( "# variant                    force   k      h/dx filter  sphericity  roughness  "
                  "filament_frac  components  largest  spread/2R  steps  wall[s]\n" );
-    const std::string list = o.text( "--variants", "0,1,2,3,4,5,6" );
+    const std::string list = o.text( "--variants", "0,1,2,3,4,5,6,7" );
     struct Variant
     {
         const char* name;
         int force; // 0 cosine, 1 akinci
-        bool refined, filter, large_support;
+        bool refined, filter, large_support, curvature;
     };
     // (b) is the original model with a large neighbourhood: the SPH support h itself enlarged to
-    // k h (h = 2.77 dx, about 88 neighbours), force radius = h. The paper's (e), Akinci's
-    // force with surface-area minimisation, is not implemented in pfsph.
-    const Variant variants[7] = { { "(a) original cosine", 0, false, false, false },
-                                  { "    refined cosine, no filter", 0, true, false, false },
-                                  { "(c) refined cosine + filter", 0, true, true, false },
-                                  { "(d) original Akinci", 1, false, false, false },
-                                  { "    refined Akinci, no filter", 1, true, false, false },
-                                  { "(f) refined Akinci + filter", 1, true, true, false },
-                                  { "(b) cosine, large SPH support", 0, false, false, true } };
-    for ( int v = 0; v < 7; ++v )
+    // k h (h = 2.77 dx, about 88 neighbours), force radius = h. (e) is Akinci's force with
+    // their surface-area minimisation (curvature force) at H = h.
+    const Variant variants[8] = { { "(a) original cosine", 0, false, false, false, false },
+                                  { "    refined cosine, no filter", 0, true, false, false, false },
+                                  { "(c) refined cosine + filter", 0, true, true, false, false },
+                                  { "(d) original Akinci", 1, false, false, false, false },
+                                  { "    refined Akinci, no filter", 1, true, false, false, false },
+                                  { "(f) refined Akinci + filter", 1, true, true, false, false },
+                                  { "(b) cosine, large SPH support", 0, false, false, true, false },
+                                  { "(e) original Akinci + curvature", 1, false, false, false,
+                                    true } };
+    for ( int v = 0; v < 8; ++v )
     {
         if ( list.find( char( '0' + v ) ) == std::string::npos )
             continue;
@@ -224,12 +230,15 @@ int main( int argc, char** argv )
         const double k = var.refined ? k_default : 1.0001;
         const double support = var.large_support ? 2.0 * k_default : 2.0;
         Metrics m;
+        const bool curv = var.curvature;
         if ( var.force == 0 )
-            m = var.filter ? run<pfsph::CosineForce, pfsph::AnisotropicFilter>( k, support, n, o )
-                           : run<pfsph::CosineForce, pfsph::NoFilter>( k, support, n, o );
+            m = var.filter
+                    ? run<pfsph::CosineForce, pfsph::AnisotropicFilter>( k, support, curv, n, o )
+                    : run<pfsph::CosineForce, pfsph::NoFilter>( k, support, curv, n, o );
         else
-            m = var.filter ? run<pfsph::AkinciForce, pfsph::AnisotropicFilter>( k, support, n, o )
-                           : run<pfsph::AkinciForce, pfsph::NoFilter>( k, support, n, o );
+            m = var.filter
+                    ? run<pfsph::AkinciForce, pfsph::AnisotropicFilter>( k, support, curv, n, o )
+                    : run<pfsph::AkinciForce, pfsph::NoFilter>( k, support, curv, n, o );
         std::printf(
             "%-30s %-7s %6.4f %4.2f %-7s %10.4f %10.4f %14.4f %11d %8d %10.3f %6lld %8.1f %s\n",
             var.name, var.force == 0 ? "cosine" : "akinci", k, support, var.filter ? "on" : "off",

@@ -10,6 +10,7 @@
 #include <pfsph/models/anisotropic_filter.hpp>
 #include <pfsph/models/coefficients.hpp>
 #include <pfsph/models/interaction_force.hpp>
+#include <pfsph/models/surface_area_minimisation.hpp>
 #include <pfsph/models/surface_detection.hpp>
 #include <pfsph/neighbours/cell_grid.hpp>
 #include <pfsph/neighbours/neighbour_list.hpp>

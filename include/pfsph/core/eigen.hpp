@@ -19,7 +19,8 @@ struct SymmetricEigen
 };
 
 //! Cyclic Jacobi rotations on a symmetric matrix. Only the symmetric part of `m` is used.
-//! \tparam Dim 2 (one rotation is exact) or 3 (converges quadratically; <= 12 sweeps)
+//! \tparam Dim 2 (one rotation is exact) or 3 (converges quadratically: 3-5 sweeps to round-off,
+//!         12 at most)
 template <int Dim, class Scalar>
 KOKKOS_INLINE_FUNCTION SymmetricEigen<Dim, Scalar> symmetric_eigen( const Mat<Dim, Scalar>& m )
 {
@@ -33,7 +34,11 @@ KOKKOS_INLINE_FUNCTION SymmetricEigen<Dim, Scalar> symmetric_eigen( const Mat<Di
     for ( int r = 0; r < Dim; ++r )
         for ( int c = 0; c < Dim; ++c )
             scale += a.a[r][c] * a.a[r][c];
-    const Scalar tiny = scale * Scalar( 1e-30 );
+    // Converged once the off-diagonal part is at the round-off of the matrix (squared norms:
+    // off <= eps^2 scale): in float a tighter bound is never reached and every sweep would run.
+    const Scalar eps = sizeof( Scalar ) < sizeof( double ) ? Scalar( 1.1920929e-7 )
+                                                           : Scalar( 2.220446049250313e-16 );
+    const Scalar tiny = scale * eps * eps;
 
     for ( int sweep = 0; sweep < 12; ++sweep )
     {

@@ -190,6 +190,7 @@ PcisphConfig<Dim, Scalar> pcisph_config( const SceneSpec& spec )
                                    ? BoundaryPressure::extrapolated
                                    : BoundaryPressure::akinci;
     config.local_gradient_normalisation = spec.solver.local_gradient_normalisation;
+    config.surface_area_minimisation = Scalar( spec.interaction.surface_area_minimisation );
     config.particle_shifting = Scalar( spec.solver.particle_shifting );
     config.shifting_velocity_correction = spec.solver.shifting_velocity_correction;
     config.density_tolerance = Scalar( spec.solver.density_tolerance );

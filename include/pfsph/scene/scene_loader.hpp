@@ -263,7 +263,8 @@ inline void read_interaction( SceneSpec& spec, const ObjectReader& root )
         return;
     ObjectReader reader( root.get( "interaction", "an object" ), "interaction", root.source(),
                          { "force", "k", "evaluation", "coefficients", "surface_tension",
-                           "interfacial_tension", "contact_angle", "filter" } );
+                           "interfacial_tension", "contact_angle", "surface_area_minimisation",
+                           "filter" } );
     InteractionSpec& interaction = spec.interaction;
     if ( !reader.has( "force" ) )
         reader.fail( "force",
@@ -272,6 +273,8 @@ inline void read_interaction( SceneSpec& spec, const ObjectReader& root )
     interaction.k = reader.number( "k", greater_than( 1.0 ), interaction.k );
     interaction.evaluation =
         reader.choice( "evaluation", { "per_iteration", "once_per_step" }, "per_iteration" );
+    interaction.surface_area_minimisation =
+        reader.number( "surface_area_minimisation", non_negative(), 0.0 );
 
     std::vector<std::string> given( n * n );
     if ( reader.has( "coefficients" ) )

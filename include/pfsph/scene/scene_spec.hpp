@@ -126,6 +126,10 @@ struct InteractionSpec
     //! With `contact_angle` targets: "measured" (the setting's measured map from adhesion to
     //! angle, calibration.hpp) or "mean_field" (Eq. 21); empty without them.
     std::string contact_angle_source;
+    //! gamma of Akinci et al. 2013's curvature force, m/s^2, >= 0 (0: off): a_i = -gamma sum_j
+    //! K_ij (n_i - n_j) within each fluid phase (models/surface_area_minimisation.hpp; the
+    //! paper's Fig. 1 (e); akinci_gamma( c_aa, H ) = 2 pi H^3 c_aa is Akinci's choice)
+    double surface_area_minimisation = 0.0;
     FilterSpec filter;
 };
 

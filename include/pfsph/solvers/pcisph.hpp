@@ -17,6 +17,7 @@
 #include <pfsph/models/coefficients.hpp>
 #include <pfsph/models/interaction_force.hpp>
 #include <pfsph/models/particle_shifting.hpp>
+#include <pfsph/models/surface_area_minimisation.hpp>
 #include <pfsph/neighbours/neighbour_list.hpp>
 #include <pfsph/particles/particles.hpp>
 #include <pfsph/solvers/pcisph_config.hpp>
@@ -117,6 +118,7 @@ class PcisphSolver
         scalar_view inv_gamma_i;   //!< 1 / gamma_i (local_gradient_normalisation; empty otherwise)
         table_view fluid_coupling; //!< c_ab rho0_b V0: c_ij m_j of a fluid neighbour
         table_view solid_coupling; //!< c_aw rho0_a: times V_b gives c_ib m_b of a solid one
+        vector_view normal;        //!< Akinci's n_i (surface_area_minimisation; empty otherwise)
 
         //! Total acceleration of fluid particle i in the current iteration.
         KOKKOS_INLINE_FUNCTION vec_type acceleration( const int i ) const
@@ -134,6 +136,24 @@ class PcisphSolver
             return interaction_pass<false>( i, xi, pos, unused );
         }
 
+        //! f(d, r, cm, volume) for every fluid and solid neighbour of i within k h, neighbours
+        //! read from `pos` (x or x_pred) for fluids: d = xi - x_j, r = |d|, cm = c_ij m_j (solids:
+        //! c_ib m_b with their own volume), volume = V_j.
+        template <class Positions, class F>
+        KOKKOS_INLINE_FUNCTION void for_large( const int i, const vec_type& xi, const Positions& pos,
+                                               F&& f ) const
+        {
+            const int pi = phase( i );
+            fluid_rows.for_all( i, [&]( const int j ) {
+                const vec_type d = xi - pos( j );
+                f( d, norm( d ), fluid_coupling( pi, phase( j ) ), v0 );
+            } );
+            solid_rows.for_all( i, [&]( const int b ) {
+                const vec_type d = xi - xb( b );
+                f( d, norm( d ), solid_coupling( pi, phase_b( b ) ) * vb( b ), vb( b ) );
+            } );
+        }
+
         //! The interaction acceleration as above; with `Density`, the same pass over the
         //! neighbours within k h also adds sum_j V_j W(x_i - x_j) to `theta` (W vanishes beyond
         //! h), so a correction iteration reads each row once for both.
@@ -143,24 +163,13 @@ class PcisphSolver
                                                           Scalar& theta ) const
         {
             vec_type a = vec_type::zero();
-            const int pi = phase( i );
-            fluid_rows.for_all( i, [&]( const int j ) {
-                const vec_type d = xi - pos( j );
-                const Scalar r = norm( d );
-                if ( Density )
-                    theta += v0 * w.value( r );
-                if ( r > Scalar( 0 ) )
-                    a += d * ( fluid_coupling( pi, phase( j ) ) * Force::shape( r, H ) / r );
-            } );
-            solid_rows.for_all( i, [&]( const int b ) {
-                const vec_type d = xi - xb( b );
-                const Scalar r = norm( d );
-                if ( Density )
-                    theta += vb( b ) * w.value( r );
-                if ( r > Scalar( 0 ) )
-                    a += d * ( solid_coupling( pi, phase_b( b ) ) * vb( b ) * Force::shape( r, H ) /
-                               r );
-            } );
+            for_large( i, xi, pos,
+                       [&]( const vec_type& d, const Scalar r, const Scalar cm, const Scalar vol ) {
+                           if ( Density )
+                               theta += vol * w.value( r );
+                           if ( r > Scalar( 0 ) )
+                               a += d * ( cm * Force::shape( r, H ) / r );
+                       } );
             return a;
         }
 
@@ -171,23 +180,26 @@ class PcisphSolver
             return pb > Scalar( 0 ) ? pb : Scalar( 0 );
         }
 
-        //! Covariance of the large neighbourhood at the step's start positions, Eq. (7).
-        KOKKOS_INLINE_FUNCTION mat_type covariance( const int i ) const
+        //! The interaction acceleration at the step's start positions and, in the same walk of
+        //! the rows within k h, the covariance of that neighbourhood (Eq. 7), weighted by W over
+        //! k h and normalised by the weight sum (zero for a particle without neighbours).
+        KOKKOS_INLINE_FUNCTION vec_type interaction_with_covariance( const int i,
+                                                                     mat_type& cov ) const
         {
-            mat_type c = mat_type::zero();
+            vec_type a = vec_type::zero();
+            cov = mat_type::zero();
             Scalar weight = Scalar( 0 );
-            const vec_type xi = x( i );
-            auto add = [&]( const vec_type& xj ) {
-                const vec_type d = xj - xi;
-                const Scalar wij = w_large.value( norm( d ) );
-                c.add_outer( d, d, wij );
-                weight += wij;
-            };
-            fluid_rows.for_all( i, [&]( const int j ) { add( x( j ) ); } );
-            solid_rows.for_all( i, [&]( const int b ) { add( xb( b ) ); } );
+            for_large( i, x( i ), x,
+                       [&]( const vec_type& d, const Scalar r, const Scalar cm, Scalar ) {
+                           const Scalar wij = w_large.value( r );
+                           cov.add_outer( d, d, wij );
+                           weight += wij;
+                           if ( r > Scalar( 0 ) )
+                               a += d * ( cm * Force::shape( r, H ) / r );
+                       } );
             if ( weight > Scalar( 0 ) )
-                c *= Scalar( 1 ) / weight;
-            return c;
+                cov *= Scalar( 1 ) / weight;
+            return a;
         }
     };
 
@@ -311,6 +323,8 @@ class PcisphSolver
             _v_shift = vector_view( "pfsph::PcisphSolver::v_shift", capacity );
         if ( _config.local_gradient_normalisation )
             _inv_gamma_i = scalar_view( "pfsph::PcisphSolver::inv_gamma_i", capacity );
+        if ( _config.surface_area_minimisation > Scalar( 0 ) )
+            _normal = vector_view( "pfsph::PcisphSolver::normal", capacity );
         if ( Filter::enabled )
             _filter = matrix_view( "pfsph::PcisphSolver::filter", capacity );
 
@@ -391,6 +405,8 @@ class PcisphSolver
 
         report.removed = timed( _times.neighbours, [&] { return update_neighbours(); } );
         timed( _times.non_pressure, [&] {
+            if ( _config.surface_area_minimisation > Scalar( 0 ) )
+                compute_normals();
             compute_non_pressure();
             return 0;
         } );
@@ -525,8 +541,30 @@ class PcisphSolver
         return removed;
     }
 
-    //! Gravity and viscosity into a_other; the interaction force (and filter tensor) at the
-    //! start positions into a_int.
+    //! Akinci's normals n_i = h sum_j V0 / theta_j grad W_ij over the fluid neighbours of i's
+    //! phase within h, at the start positions (surface_area_minimisation > 0).
+    void compute_normals()
+    {
+        const Context c = context();
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::compute_normals",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            KOKKOS_LAMBDA( const int i ) {
+                const vec_type xi = c.x( i );
+                const int pi = c.phase( i );
+                vec_type n = vec_type::zero();
+                c.fluid_rows.for_near( i, [&]( const int j ) {
+                    if ( c.phase( j ) != pi )
+                        return;
+                    const vec_type d = xi - c.x( j );
+                    n += c.w.gradient( d, norm( d ) ) * ( c.v0 / c.density( j ) );
+                } );
+                c.normal( i ) = n * c.h;
+            } );
+    }
+
+    //! Gravity, viscosity and the curvature force (surface_area_minimisation) into a_other; the
+    //! interaction force (and filter tensor) at the start positions into a_int.
     void compute_non_pressure()
     {
         ScopedRegion region( "pfsph::PcisphSolver::compute_non_pressure" );
@@ -540,6 +578,7 @@ class PcisphSolver
         const bool multiphase = _mixed_densities;
         const bool local_gamma = _config.local_gradient_normalisation;
         const Scalar gamma_floor = Scalar( 0.5 ) * _gradient_normalisation;
+        const Scalar curvature = _config.surface_area_minimisation;
         if ( c.extrapolate )
         {
             Kokkos::deep_copy( _space, _pb_weight, Scalar( 0 ) );
@@ -561,7 +600,10 @@ class PcisphSolver
                 Scalar virial = Scalar( 0 ); // sum_j V_j x_ij . grad W_ij (local gamma)
                 // Between phases of different rest density the viscous pair term is weighted
                 // by 2 m_j / (m_i + m_j), so that m_i a_ij = -m_j a_ji (momentum conserved).
-                const Scalar rho_i = c.rest_density( c.phase( i ) );
+                const int pi = c.phase( i );
+                const Scalar rho_i = c.rest_density( pi );
+                const vec_type ni = curvature > Scalar( 0 ) ? c.normal( i ) : vec_type::zero();
+                const Scalar theta_i = c.density( i );
                 c.fluid_rows.for_near( i, [&]( const int j ) {
                     const vec_type d = xi - c.x( j );
                     const Scalar r = norm( d );
@@ -580,6 +622,9 @@ class PcisphSolver
                             proj *= Scalar( 2 ) * rho_j / ( rho_i + rho_j );
                         a += g * ( visc * proj );
                     }
+                    if ( curvature > Scalar( 0 ) && c.phase( j ) == pi )
+                        a += curvature_acceleration( curvature, ni, c.normal( j ), theta_i,
+                                                     c.density( j ) );
                 } );
                 c.solid_rows.for_near( i, [&]( const int b ) {
                     const vec_type d = xi - c.xb( b );
@@ -607,17 +652,19 @@ class PcisphSolver
                     inv_g = Scalar( 1 ) / pfsph::max( -virial / Scalar( Dim ), gamma_floor );
                     c.inv_gamma_i( i ) = inv_g;
                 }
-                c.diagonal( i ) = ( dot( gf, gf ) + kk ) * inv_g / c.rest_density( c.phase( i ) );
+                c.diagonal( i ) = ( dot( gf, gf ) + kk ) * inv_g / rho_i;
                 if ( Force::enabled )
                 {
-                    vec_type f = c.interaction( i, xi, c.x );
                     if ( Filter::enabled )
                     {
-                        const mat_type t = filter_tensor( c.covariance( i ), s_min, eta );
+                        mat_type cov;
+                        const vec_type f = c.interaction_with_covariance( i, cov );
+                        const mat_type t = filter_tensor( cov, s_min, eta );
                         c.filter( i ) = t;
-                        f = t * f;
+                        c.a_int( i ) = t * f;
                     }
-                    c.a_int( i ) = f;
+                    else
+                        c.a_int( i ) = c.interaction( i, xi, c.x );
                 }
                 else
                     c.a_int( i ) = vec_type::zero();
@@ -901,6 +948,8 @@ class PcisphSolver
     const rows_type& solid_rows() const { return _solid_rows; }
     const vector_view& interaction_acceleration() const { return _a_int; }
     const vector_view& other_acceleration() const { return _a_other; }
+    //! Akinci's normals of the last step (empty unless surface_area_minimisation > 0)
+    const vector_view& normals() const { return _normal; }
     const matrix_view& filter_tensors() const { return _filter; }
     const kernel_type& kernel() const { return _w; }
     double time() const { return _time; }
@@ -978,6 +1027,7 @@ class PcisphSolver
         c.inv_gamma_i = _inv_gamma_i;
         c.fluid_coupling = _fluid_coupling;
         c.solid_coupling = _solid_coupling;
+        c.normal = _normal;
         return c;
     }
 
@@ -1211,6 +1261,7 @@ class PcisphSolver
     scalar_view _rest_density;
     scalar_view _pb_sum, _pb_weight, _pb_head; //!< BoundaryPressure::extrapolated
     scalar_view _inv_gamma_i;                  //!< local_gradient_normalisation
+    vector_view _normal;                       //!< surface_area_minimisation
     table_view _fluid_coupling, _solid_coupling;
     typename table_view::HostMirror _fluid_coupling_host, _solid_coupling_host;
     //! Per correction iteration: compression sum (0) and largest |a_p|^2 (1), see step().

@@ -94,6 +94,11 @@ struct PcisphConfig
     Scalar particle_shifting = Scalar( 0 );
     //! With shifting: carry the velocity to the shifted position (v += grad v . delta r)
     bool shifting_velocity_correction = false;
+    //! gamma of Akinci et al. 2013's curvature force, m/s^2 (models/surface_area_minimisation.hpp:
+    //! a_i = -gamma sum_j K_ij (n_i - n_j) over fluid neighbours of i's phase within h, once per
+    //! step; the paper's Fig. 1 (e), akinci_gamma() gives Akinci's value for a cohesion c_aa);
+    //! 0: off (no pass, no memory)
+    Scalar surface_area_minimisation = Scalar( 0 );
 
     Scalar support() const { return support_factor * spacing; }
 
@@ -128,6 +133,9 @@ struct PcisphConfig
         if ( !std::isfinite( double( particle_shifting ) ) ||
              !( particle_shifting >= Scalar( 0 ) && particle_shifting <= Scalar( 1 ) ) )
             fail( "particle_shifting must be in [0, 1]" );
+        if ( !std::isfinite( double( surface_area_minimisation ) ) ||
+             !( surface_area_minimisation >= Scalar( 0 ) ) )
+            fail( "surface_area_minimisation (gamma) must be a number >= 0" );
         if ( grid_reach < 1 || grid_reach > 3 )
             fail( "grid_reach must be 1, 2 or 3" );
         for ( int d = 0; d < Dim; ++d )
