@@ -16,6 +16,7 @@
 
 #include <map>
 #include <random>
+#include <stdexcept>
 
 namespace st
 {
@@ -29,6 +30,13 @@ struct LaplaceParameters
     double duration =
         3.0; //!< in capillary times t_c (mode 4 of the square decays in ~t_c / (24 Oh))
     double average_from = 0.5; //!< average the pressures over the second half
+    //! The pressures are averaged over every step of the window; the Kirkwood-Buff tension (the
+    //! virial tensor of every particle, summed on the host: on a GPU it costs more than a step)
+    //! over 1 step in n on average (1: every step), drawn at random. Not a fixed stride: the
+    //! PCISPH pressure runs in cycles of a few steps (25 % apart), which a stride samples at one
+    //! phase (measured: the pressure of every 7th step of a 2D R/H 3 drop gave p_mech -4.5 sk
+    //! against 0.99 from every step).
+    int measure_every = 1;
     double tolerance = 0.01;   //!< PCISPH density tolerance
     bool mean_field = false;   //!< design c from the uncorrected mean field (calibration runs)
     double ratio = 0; //!< > 0: design c from lambda = ratio * mean field (a candidate calibration)
@@ -159,9 +167,11 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     const double t_end = par.duration * tc;
     const double t_avg = par.average_from * t_end;
     double sum = 0, sum2 = 0, err = 0, its = 0, msum = 0, msum2 = 0, csum = 0, tsum = 0;
-    double weight = 0, kbsum = 0, kbsum2 = 0;
+    double weight = 0, kbsum = 0, kbsum2 = 0, kb_weight = 0;
     Clock clock;
     long long steps = 0;
+    std::mt19937 sampler( 20261215u );
+    std::bernoulli_distribution measured_step( 1.0 / par.measure_every );
     while ( solver.time() < t_end )
     {
         const pfsph::StepReport r = solver.step();
@@ -202,11 +212,15 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
             msum2 += w * ( mp[0] + mp[1] ) * ( mp[0] + mp[1] );
             csum += w * mp[1];
             tsum += w * mp[2];
-            const auto S = virial_tensors( solver, s, out.c, par.rho );
-            const double kb = kirkwood_buff_tension( S, s.x, m.centre, R );
-            kbsum += w * kb;
-            kbsum2 += w * kb * kb;
             weight += w;
+            if ( par.measure_every == 1 || measured_step( sampler ) )
+            {
+                const auto S = virial_tensors( solver, s, out.c, par.rho );
+                const double kb = kirkwood_buff_tension( S, s.x, m.centre, R );
+                kbsum += w * kb;
+                kbsum2 += w * kb * kb;
+                kb_weight += w;
+            }
         }
     }
     out.wall = clock.seconds();
@@ -222,8 +236,9 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     out.p_mech_sd = std::sqrt( std::max( 0.0, msum2 / wt - out.p_mech * out.p_mech ) );
     out.p_cohesion = csum / wt;
     out.theta = tsum / wt;
-    out.sigma_kb = kbsum / wt;
-    out.sigma_kb_sd = std::sqrt( std::max( 0.0, kbsum2 / wt - out.sigma_kb * out.sigma_kb ) );
+    const double wkb = kb_weight > 0 ? kb_weight : 1.0;
+    out.sigma_kb = kbsum / wkb;
+    out.sigma_kb_sd = std::sqrt( std::max( 0.0, kbsum2 / wkb - out.sigma_kb * out.sigma_kb ) );
     out.min_distance = min_pair_distance( s.x, dx );
     {
         const HostGrid<Dim, Scalar> grid( s.x, dx );
@@ -269,12 +284,13 @@ LaplaceSummary laplace_study( const std::vector<double>& radii_over_H0, int leve
     const double H0 = model0.interaction_radius();
     std::printf(
         "# %dD Laplace, force %s, kernel %s, k = %.4f, h = %g dx, H/dx = %.4f, %s, %s, "
-        "sigma = %g, rho = %g, Oh = %g, %g t_c (average over the last %.0f%%), "
+        "sigma = %g, rho = %g, Oh = %g, %g t_c (average over the last %.0f%%; Kirkwood-Buff "
+        "over 1 in %d steps), "
         "tolerance %g, lambda: %s (ratio %.4f), shifting D = %g%s\n",
         Dim, Force::name, Kernel<Dim, double>::name, model0.k(), par.support, H0 / par.dx0,
         sizeof( Scalar ) == 4 ? "float" : "double",
         par.once_per_step ? "once_per_step" : "per_iteration", par.sigma, par.rho, par.ohnesorge,
-        par.duration, 100 * ( 1 - par.average_from ), par.tolerance,
+        par.duration, 100 * ( 1 - par.average_from ), par.measure_every, par.tolerance,
         model0.source() == pfsph::LambdaSource::measured     ? "measured table"
         : model0.source() == pfsph::LambdaSource::mean_field ? "mean field"
         : model0.source() == pfsph::LambdaSource::given      ? "given ratio (--ratio)"
@@ -418,6 +434,9 @@ int laplace_main( int argc, char** argv, const std::vector<double>& radii, int l
     par.tolerance = o.number( "--tolerance", 0.01 );
     par.mean_field = o.has( "--calibrate" );
     par.ratio = o.number( "--ratio", 0.0 );
+    par.measure_every = static_cast<int>( o.number( "--measure-every", 1 ) );
+    if ( par.measure_every < 1 )
+        throw std::invalid_argument( "--measure-every must be >= 1" );
     par.once_per_step = o.has( "--once" );
     par.trace = static_cast<int>( o.number( "--trace", 0 ) );
     par.jitter = o.number( "--jitter", 0.0 );

@@ -4,9 +4,11 @@
 # comparison) and writes logs and JSON results to OUT.
 #
 # Usage: bash scripts/gpu_run.sh BIN_DIR OUT
-# Environment: PFSPH_PARTS (comma list of head, compare, tests, variants, validation, laplace;
-# default all but compare and laplace), PFSPH_TEST_TIMEOUT / PFSPH_BENCH_TIMEOUT (seconds per program, default
-# 120 / 150), PFSPH_SOURCE_DIR (the repository, for tests that read scenes; default this one).
+# Environment: PFSPH_PARTS (comma list of head, compare, tests, variants, validation, laplace,
+# akinci3d; default head,tests,variants,validation), PFSPH_TEST_TIMEOUT / PFSPH_BENCH_TIMEOUT /
+# PFSPH_LAPLACE_TIMEOUT (seconds per program, default 120 / 150 / 300), PFSPH_HEAD_SIZES (default
+# 1e5,1e6,4e6), PFSPH_L3D_AKINCI_STAGES (Akinci calibration rounds, default 1), PFSPH_SOURCE_DIR
+# (the repository, for tests that read scenes; default this one).
 set -uo pipefail
 bin=$(cd "${1:?usage: gpu_run.sh BIN_DIR OUT}" && pwd)
 out=$(mkdir -p "${2:?usage: gpu_run.sh BIN_DIR OUT}" && cd "$2" && pwd)
@@ -16,14 +18,20 @@ nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=c
     tee "$out/gpu.txt"
 cd "$bin"
 B=./dam_break
-run() {
+# run_for SECONDS PROGRAM ARGS...: appends the command and its output to bench.log
+run_for() {
+    local limit=$1
+    shift
     echo "+ $*" | tee -a "$out/bench.log"
-    timeout "${PFSPH_BENCH_TIMEOUT:-150}" "$@" >> "$out/bench.log" 2>&1
+    timeout "$limit" "$@" >> "$out/bench.log" 2>&1
     echo "rc=$?"
 }
+run() { run_for "${PFSPH_BENCH_TIMEOUT:-150}" "$@"; }
+run_laplace() { run_for "${PFSPH_LAPLACE_TIMEOUT:-300}" "$@"; }
 size3=(--dim 3 --scalar float --steps 20 --warmup 5)
 if [[ $parts == *head* ]]; then
-    run $B "${size3[@]}" --model full --sizes 1e5,1e6,4e6 --kernels --out "$out/full.json"
+    run $B "${size3[@]}" --model full --sizes "${PFSPH_HEAD_SIZES:-1e5,1e6,4e6}" --kernels \
+        --out "$out/full.json"
 fi
 if [[ $parts == *compare* ]]; then
     # The same benchmark with each binary, alternating, twice (prediction against outcome).
@@ -57,12 +65,31 @@ if [[ $parts == *variants* ]]; then
     run $B --dim 3 --scalar double --steps 20 --warmup 5 --model full --sizes 1e5,1e6 \
         --out "$out/full_double.json"
 fi
+# Laplace drops too large for the CPU (docs/PAIRWISE_FORCE.md 6g, 6i), measured every 7th step
+# (the host-side measurement costs more than a GPU step).
+every=(--measure-every "${PFSPH_MEASURE_EVERY:-7}")
+if [[ $parts == *akinci3d* && -x ./laplace_3d ]]; then
+    # The 3D Akinci entry over four drops, c from its ratio (or PFSPH_L3D_AKINCI_RATIO); with
+    # PFSPH_L3D_AKINCI_STAGES > 1 the measured ratio (the slope's lambda) designs the next round
+    # (a fixed-point calibration: sigma_L is not linear in c).
+    ratio=()
+    [ -n "${PFSPH_L3D_AKINCI_RATIO:-}" ] && ratio=(--ratio "$PFSPH_L3D_AKINCI_RATIO")
+    for stage in $(seq "${PFSPH_L3D_AKINCI_STAGES:-1}"); do
+        run_laplace ./laplace_3d --force akinci "${ratio[@]}" \
+            --radii "${PFSPH_L3D_AKINCI_RADII:-3.5,5,7,9.8}" --levels 1 "${every[@]}"
+        r=$(grep -o 'measured / mean field = [0-9.]*' "$out/bench.log" | tail -1 | awk '{print $NF}')
+        [ -n "$r" ] || break
+        echo "stage $stage: measured ratio $r" | tee -a "$out/bench.log"
+        ratio=(--ratio "$r")
+    done
+fi
 if [[ $parts == *laplace* ]]; then
-    # Laplace drops too large for the CPU (docs/PAIRWISE_FORCE.md 6g): 3D at the default
-    # setting with c from the shipped table; 2D at the softest setting with the slope ratio.
-    [ -x ./laplace_3d ] && run ./laplace_3d --radii ${PFSPH_L3D_RADII:-9.8,13.9} --levels 1
-    [ -x ./laplace_2d ] && run ./laplace_2d --ratio 1.0866 --force akinci --kernel wendland \
-        --support 3 --k 2 --radii ${PFSPH_L2D_RADII:-14.1,20} --levels 1 --tc 8
+    # 3D at the default setting (cosine) with c from the shipped table, on drops beyond those it
+    # was checked on; 2D at the softest setting with the slope ratio.
+    [ -x ./laplace_3d ] && run_laplace ./laplace_3d --radii "${PFSPH_L3D_RADII:-9.8,13.9}" \
+        --levels 1 "${every[@]}"
+    [ -x ./laplace_2d ] && run_laplace ./laplace_2d --ratio 1.0866 --force akinci --kernel wendland \
+        --support 3 --k 2 --radii "${PFSPH_L2D_RADII:-14.1,20}" --levels 1 --tc 8 "${every[@]}"
 fi
 if [[ $parts == *validation* ]]; then
     # Speed against error: the dam-break front (2D) and the Laplace drop, float and double.

@@ -8,6 +8,7 @@
 //!                [--tolerance 0.01] [--kernel cubic|wendland] [--support 2] [--k K]
 //!                [--shift D] [--shift-v] (particle shifting, docs/PAIRWISE_FORCE.md 6c)
 //!                [--ratio r] (c from lambda = r * mean field: checks a candidate calibration)
+//!                [--measure-every n] (Kirkwood-Buff tension over 1 in n steps, at random)
 //! (--kernel wendland runs in double.)
 //! --calibrate designs c with the uncorrected mean-field lambda and prints the measured ratio
 //! that calibration.hpp ships; without it c comes from the shipped table and the goal is

@@ -8,6 +8,7 @@
 //!                [--kernel cubic|wendland] [--support 2] [--k K] (--kernel wendland runs in float)
 //!                [--shift D] [--shift-v] (particle shifting, docs/PAIRWISE_FORCE.md 6c)
 //!                [--ratio r] (c from lambda = r * mean field: checks a candidate calibration)
+//!                [--measure-every n] (Kirkwood-Buff tension over 1 in n steps, at random)
 //! Precision: float by default in 3D (double with --double).
 
 #include "../laplace_driver.hpp"
