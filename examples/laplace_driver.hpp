@@ -37,8 +37,8 @@ struct LaplaceParameters
     //! phase (measured: the pressure of every 7th step of a 2D R/H 3 drop gave p_mech -4.5 sk
     //! against 0.99 from every step).
     int measure_every = 1;
-    double tolerance = 0.01;   //!< PCISPH density tolerance
-    bool mean_field = false;   //!< design c from the uncorrected mean field (calibration runs)
+    double tolerance = 0.01; //!< PCISPH density tolerance
+    bool mean_field = false; //!< design c from the uncorrected mean field (calibration runs)
     double ratio = 0; //!< > 0: design c from lambda = ratio * mean field (a candidate calibration)
     bool once_per_step = false;
     bool filter = false;

@@ -150,7 +150,8 @@ TYPED_TEST( Curvature, PairTermConservesMomentumWithinAPhase )
     ASSERT_GE( lone, 0 );
     const V lone_x = x[lone];
     pfsph::PcisphSolver<Dim, Scalar, exec> solver(
-        curvature_config<Dim, Scalar>( 3.0 ), { { "water", true, 1000.0 }, { "oil", true, 1000.0 } } );
+        curvature_config<Dim, Scalar>( 3.0 ),
+        { { "water", true, 1000.0 }, { "oil", true, 1000.0 } } );
     solver.set_particles( x, std::vector<V>( x.size(), V::zero() ), phase );
     solver.update_neighbours();
     solver.compute_normals();

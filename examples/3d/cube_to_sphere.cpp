@@ -213,15 +213,15 @@ int main( int argc, char** argv )
     // (b) is the original model with a large neighbourhood: the SPH support h itself enlarged to
     // k h (h = 2.77 dx, about 88 neighbours), force radius = h. (e) is Akinci's force with
     // their surface-area minimisation (curvature force) at H = h.
-    const Variant variants[8] = { { "(a) original cosine", 0, false, false, false, false },
-                                  { "    refined cosine, no filter", 0, true, false, false, false },
-                                  { "(c) refined cosine + filter", 0, true, true, false, false },
-                                  { "(d) original Akinci", 1, false, false, false, false },
-                                  { "    refined Akinci, no filter", 1, true, false, false, false },
-                                  { "(f) refined Akinci + filter", 1, true, true, false, false },
-                                  { "(b) cosine, large SPH support", 0, false, false, true, false },
-                                  { "(e) original Akinci + curvature", 1, false, false, false,
-                                    true } };
+    const Variant variants[8] = {
+        { "(a) original cosine", 0, false, false, false, false },
+        { "    refined cosine, no filter", 0, true, false, false, false },
+        { "(c) refined cosine + filter", 0, true, true, false, false },
+        { "(d) original Akinci", 1, false, false, false, false },
+        { "    refined Akinci, no filter", 1, true, false, false, false },
+        { "(f) refined Akinci + filter", 1, true, true, false, false },
+        { "(b) cosine, large SPH support", 0, false, false, true, false },
+        { "(e) original Akinci + curvature", 1, false, false, false, true } };
     for ( int v = 0; v < 8; ++v )
     {
         if ( list.find( char( '0' + v ) ) == std::string::npos )

@@ -21,8 +21,8 @@ namespace pfsph
 //! The pair term of the curvature force: acceleration of i from neighbour j.
 template <int Dim, class Scalar>
 KOKKOS_INLINE_FUNCTION Vec<Dim, Scalar>
-curvature_acceleration( const Scalar gamma, const Vec<Dim, Scalar>& n_i, const Vec<Dim, Scalar>& n_j,
-                        const Scalar theta_i, const Scalar theta_j )
+curvature_acceleration( const Scalar gamma, const Vec<Dim, Scalar>& n_i,
+                        const Vec<Dim, Scalar>& n_j, const Scalar theta_i, const Scalar theta_j )
 {
     return ( n_i - n_j ) * ( -gamma * Scalar( 2 ) / ( theta_i + theta_j ) );
 }

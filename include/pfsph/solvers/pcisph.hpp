@@ -140,8 +140,8 @@ class PcisphSolver
         //! read from `pos` (x or x_pred) for fluids: d = xi - x_j, r = |d|, cm = c_ij m_j (solids:
         //! c_ib m_b with their own volume), volume = V_j.
         template <class Positions, class F>
-        KOKKOS_INLINE_FUNCTION void for_large( const int i, const vec_type& xi, const Positions& pos,
-                                               F&& f ) const
+        KOKKOS_INLINE_FUNCTION void for_large( const int i, const vec_type& xi,
+                                               const Positions& pos, F&& f ) const
         {
             const int pi = phase( i );
             fluid_rows.for_all( i, [&]( const int j ) {
