@@ -20,16 +20,11 @@ namespace
 {
 
 using exec = Kokkos::DefaultExecutionSpace;
-using pfsph_test::Case2d;
-using pfsph_test::Case2f;
-using pfsph_test::Case3d;
-using pfsph_test::Case3f;
 
 template <class T>
 class Curvature : public ::testing::Test
 {};
-using Cases = ::testing::Types<Case2d, Case3d, Case2f, Case3f>;
-TYPED_TEST_SUITE( Curvature, Cases, pfsph_test::CaseNames );
+TYPED_TEST_SUITE( Curvature, pfsph_test::AllCases, pfsph_test::CaseNames );
 
 constexpr double kDx = 0.01;
 

@@ -33,6 +33,9 @@ using Case3d = Case<3, double>;
 using Case2f = Case<2, float>;
 using Case3f = Case<3, float>;
 
+//! Every (dimension, precision) configuration, for TYPED_TEST_SUITE.
+using AllCases = ::testing::Types<Case2d, Case3d, Case2f, Case3f>;
+
 //! Readable names for TYPED_TEST output: "2D_double", "3D_float".
 struct CaseNames
 {

@@ -547,9 +547,7 @@ class PcisphSolver
     {
         const Context c = context();
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::compute_normals",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
-            KOKKOS_LAMBDA( const int i ) {
+            "pfsph::PcisphSolver::compute_normals", fluid_range(), KOKKOS_LAMBDA( const int i ) {
                 const vec_type xi = c.x( i );
                 const int pi = c.phase( i );
                 vec_type n = vec_type::zero();
@@ -585,8 +583,7 @@ class PcisphSolver
             Kokkos::deep_copy( _space, _pb_head, Scalar( 0 ) );
         }
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::compute_non_pressure",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            "pfsph::PcisphSolver::compute_non_pressure", fluid_range(),
             KOKKOS_LAMBDA( const int i ) {
                 const vec_type xi = c.x( i );
                 const vec_type vi = c.v( i );
@@ -690,9 +687,7 @@ class PcisphSolver
     {
         const Context c = context();
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::predict",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
-            KOKKOS_LAMBDA( const int i ) {
+            "pfsph::PcisphSolver::predict", fluid_range(), KOKKOS_LAMBDA( const int i ) {
                 const vec_type a = c.acceleration( i );
                 c.x_pred( i ) = c.x( i ) + ( c.v( i ) + a * dt ) * dt;
             } );
@@ -725,8 +720,7 @@ class PcisphSolver
         if ( c.extrapolate )
             Kokkos::deep_copy( _space, _pb_sum, Scalar( 0 ) );
         Kokkos::parallel_reduce(
-            "pfsph::PcisphSolver::correct_density",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            "pfsph::PcisphSolver::correct_density", fluid_range(),
             KOKKOS_LAMBDA( const int i, Scalar& err_sum ) {
                 if ( loop_limited( loop, slot, push_limit2 ) )
                     return;
@@ -796,8 +790,7 @@ class PcisphSolver
         const bool local_gamma = _config.local_gradient_normalisation;
         const loop_view loop = _loop;
         Kokkos::parallel_reduce(
-            "pfsph::PcisphSolver::compute_pressure_acceleration",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            "pfsph::PcisphSolver::compute_pressure_acceleration", fluid_range(),
             KOKKOS_LAMBDA( const int i, Scalar& most ) {
                 if ( loop_limited( loop, slot, push_limit2 ) )
                     return;
@@ -859,9 +852,7 @@ class PcisphSolver
     {
         const Context c = context();
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::integrate",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
-            KOKKOS_LAMBDA( const int i ) {
+            "pfsph::PcisphSolver::integrate", fluid_range(), KOKKOS_LAMBDA( const int i ) {
                 const vec_type a = c.acceleration( i );
                 const vec_type v = c.v( i ) + a * dt;
                 c.v( i ) = v;
@@ -892,8 +883,7 @@ class PcisphSolver
         Scalar v2 = Scalar( 0 ), a2 = Scalar( 0 );
         int bad = 0;
         Kokkos::parallel_reduce(
-            "pfsph::PcisphSolver::measure_motion",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            "pfsph::PcisphSolver::measure_motion", fluid_range(),
             KOKKOS_LAMBDA( const int i, Scalar& vmax, Scalar& amax, int& nonfinite ) {
                 const Scalar s = squared_norm( c.v( i ) );
                 const vec_type a = c.acceleration( i );
@@ -982,14 +972,19 @@ class PcisphSolver
              sf = _solid_rows.far;
         long long near = 0, all = 0;
         Kokkos::parallel_reduce(
-            "pfsph::PcisphSolver::neighbour_pairs",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count ),
+            "pfsph::PcisphSolver::neighbour_pairs", fluid_range(),
             KOKKOS_LAMBDA( const int i, long long& a, long long& b ) {
                 a += fn( i ) + sn( i );
                 b += fn( i ) + ff( i ) + sn( i ) + sf( i );
             },
             Kokkos::Sum<long long>( near ), Kokkos::Sum<long long>( all ) );
         return { near, all };
+    }
+
+    //! The launch range over the fluid particles.
+    Kokkos::RangePolicy<execution_space> fluid_range() const
+    {
+        return Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count );
     }
 
     Context context() const
