@@ -423,6 +423,7 @@ TEST( Runner, TinySceneWritesEveryOutput )
     EXPECT_EQ( summary["dim"], 2 );
     EXPECT_EQ( summary["scalar"], "double" );
     EXPECT_EQ( summary["status"], "ok" );
+    EXPECT_EQ( summary["surface_area_minimisation"].get<double>(), 0.0 );
     EXPECT_EQ( summary["particles"]["fluid"], 150 );
     EXPECT_EQ( summary["steps"], rows.back()[1] );
     EXPECT_NEAR( summary["final_time_s"].get<double>(), 0.01, 1e-12 );

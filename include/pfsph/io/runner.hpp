@@ -876,6 +876,7 @@ class SceneRun
         summary["kernel"] = _spec.kernel;
         summary["force"] = _spec.interaction.force;
         summary["filter"] = _spec.interaction.filter.enabled && _spec.interaction.force != "none";
+        summary["surface_area_minimisation"] = _spec.interaction.surface_area_minimisation;
         summary["execution_space"] = Kokkos::DefaultExecutionSpace::name();
         summary["concurrency"] = Kokkos::DefaultExecutionSpace().concurrency();
         summary["particles"] = { { "fluid", _initial_fluid },
