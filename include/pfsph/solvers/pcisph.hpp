@@ -600,7 +600,7 @@ class PcisphSolver
                 const int pi = c.phase( i );
                 const Scalar rho_i = c.rest_density( pi );
                 const vec_type ni = curvature > Scalar( 0 ) ? c.normal( i ) : vec_type::zero();
-                const Scalar theta_i = c.density( i );
+                const Scalar theta_i = curvature > Scalar( 0 ) ? c.density( i ) : Scalar( 1 );
                 c.fluid_rows.for_near( i, [&]( const int j ) {
                     const vec_type d = xi - c.x( j );
                     const Scalar r = norm( d );
