@@ -182,6 +182,24 @@ inline void require_non_negative( double v, const char* name )
     }
 }
 
+//! cos(theta) of a contact angle in degrees; throws unless theta lies in (0, 180).
+inline double contact_angle_cos( double theta_degrees )
+{
+    if ( !std::isfinite( theta_degrees ) || !( theta_degrees > 0.0 && theta_degrees < 180.0 ) )
+    {
+        std::ostringstream m;
+        m << "contact angle must lie in (0, 180) degrees, got " << theta_degrees;
+        calibration_error( m.str() );
+    }
+    return std::cos( theta_degrees * pi<double> / 180.0 );
+}
+
+//! The angle in degrees of a cosine, clamped to [-1, 1].
+inline double degrees_of_cos( double c )
+{
+    return std::acos( c < -1.0 ? -1.0 : ( c > 1.0 ? 1.0 : c ) ) * 180.0 / pi<double>;
+}
+
 //! Adaptive Simpson on [a, b] to absolute tolerance `tol`.
 template <class F>
 double adaptive_simpson( const F& f, double a, double b, double fa, double fm, double fb,
@@ -491,13 +509,7 @@ class SurfaceTensionModel
     //! the lattice wall: this setting's measured map where the table has one, else Eq. (21).
     double adhesion_ratio_for( double theta_degrees ) const
     {
-        if ( !std::isfinite( theta_degrees ) || !( theta_degrees > 0.0 && theta_degrees < 180.0 ) )
-        {
-            std::ostringstream m;
-            m << "contact angle must lie in (0, 180) degrees, got " << theta_degrees;
-            detail::calibration_error( m.str() );
-        }
-        const double target = std::cos( theta_degrees * pi<double> / 180.0 );
+        const double target = detail::contact_angle_cos( theta_degrees );
         return _angles ? along_map( target, 1 ) : 0.5 * ( 1.0 + target );
     }
 
@@ -512,8 +524,7 @@ class SurfaceTensionModel
               << ratio;
             detail::calibration_error( m.str() );
         }
-        const double cosine = _angles ? along_map( ratio, 0 ) : 2.0 * ratio - 1.0;
-        return std::acos( std::max( -1.0, std::min( 1.0, cosine ) ) ) * 180.0 / pi<double>;
+        return detail::degrees_of_cos( _angles ? along_map( ratio, 0 ) : 2.0 * ratio - 1.0 );
     }
 
     //! c_aa giving surface tension sigma of fluid a (rest density rho_a) against void.
@@ -725,8 +736,7 @@ inline double contact_angle_cosine( const ContactAngleSetup& s )
 //! Contact angle in degrees (cos clamped to [-1, 1]).
 inline double contact_angle_degrees( const ContactAngleSetup& s )
 {
-    const double c = contact_angle_cosine( s );
-    return std::acos( c < -1.0 ? -1.0 : ( c > 1.0 ? 1.0 : c ) ) * 180.0 / pi<double>;
+    return detail::degrees_of_cos( contact_angle_cosine( s ) );
 }
 
 //! Eq. (21) shortcut: theta of fluid a (cohesion c_aa) in void on a wall with adhesion c_wa.
@@ -742,12 +752,7 @@ inline double contact_angle_degrees( double c_aa, double c_wa, double wall_facto
 //! c_wa giving contact angle theta (degrees, in (0, 180)) for the setup s (its c_wa ignored).
 inline double adhesion_for_contact_angle( double theta_degrees, const ContactAngleSetup& s )
 {
-    if ( !std::isfinite( theta_degrees ) || !( theta_degrees > 0.0 && theta_degrees < 180.0 ) )
-    {
-        std::ostringstream m;
-        m << "contact angle must lie in (0, 180) degrees, got " << theta_degrees;
-        detail::calibration_error( m.str() );
-    }
+    const double cos_t = detail::contact_angle_cos( theta_degrees );
     ContactAngleSetup t = s;
     t.c_wa = 0.0;
     detail::check_setup( t );
@@ -758,7 +763,6 @@ inline double adhesion_for_contact_angle( double theta_degrees, const ContactAng
     const double den = aa + bb - 2.0 * ab;
     if ( !( den > 0.0 ) )
         detail::calibration_error( "the fluids mix (cbar_aa + cbar_bb - 2 cbar_ab <= 0)" );
-    const double cos_t = std::cos( theta_degrees * pi<double> / 180.0 );
     const double wa = 0.5 * ( cos_t * den - bb + aa + 2.0 * wb );
     if ( wa < 0.0 )
     {
