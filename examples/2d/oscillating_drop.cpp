@@ -13,6 +13,7 @@
 //!                         [--sigma-eff 1.0] [--once] [--force cosine|akinci]
 //!                         [--support 2] [--kernel cubic|wendland] [--trace]
 //!                         [--shift D] [--shift-v] [--k K]
+//!                         [--tolerance 0.01] [--min-iterations 2] (PCISPH, after the relaxation too)
 //! --shift D turns on particle shifting (PcisphConfig::particle_shifting) in both phases,
 //! --shift-v its velocity correction.
 //! --k sets the interaction radius factor (0: the default (80/30)^(1/2)).
@@ -71,6 +72,8 @@ Result run( double r_over_H, const st::Options& o )
         cfg.dt_max = 1e-2 * tc;
         if ( o.has( "--once" ) )
             cfg.evaluation = pfsph::InteractionEvaluation::once_per_step;
+        cfg.density_tolerance = o.number( "--tolerance", 0.01 );
+        cfg.min_iterations = static_cast<int>( o.number( "--min-iterations", 2 ) );
         cfg.particle_shifting = o.number( "--shift", 0.0 );
         cfg.shifting_velocity_correction = o.has( "--shift-v" );
         cfg.domain_lo = V{ { -3 * R, -3 * R } };

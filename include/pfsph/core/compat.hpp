@@ -16,6 +16,17 @@
 #define KOKKOS_CLASS_LAMBDA [ =, *this ] KOKKOS_FUNCTION
 #endif
 
+//! PFSPH_INLINE_CALLS, after a kernel lambda's parameters: every call inside it is inlined
+//! (GCC and Clang on the host), so that the neighbour walks, their per-neighbour lambdas and the
+//! smoothing kernel compile into one loop with the sums in registers. Without it GCC called
+//! the per-neighbour lambda of compute_non_pressure out of line, once per pair (perf, 3D dam
+//! break). nvcc inlines device lambdas itself.
+#if ( defined( __GNUC__ ) || defined( __clang__ ) ) && !defined( __CUDACC__ )
+#define PFSPH_INLINE_CALLS __attribute__( ( flatten ) )
+#else
+#define PFSPH_INLINE_CALLS
+#endif
+
 namespace pfsph
 {
 

@@ -21,8 +21,10 @@ struct CubicSpline
     static constexpr int dim = Dim;
     static constexpr const char* name = "cubic_spline";
 
-    Scalar h;     //!< support radius
-    Scalar sigma; //!< normalisation: 40/(7 pi h^2) in 2D, 8/(pi h^3) in 3D
+    Scalar h;      //!< support radius
+    Scalar sigma;  //!< normalisation: 40/(7 pi h^2) in 2D, 8/(pi h^3) in 3D
+    Scalar inv_h;  //!< 1 / h (the walks multiply, never divide, by h)
+    Scalar dsigma; //!< sigma / h, the scale of dW/dr
 
     static CubicSpline with_support( Scalar support )
     {
@@ -31,13 +33,14 @@ struct CubicSpline
         Scalar hd = support;
         for ( int d = 1; d < Dim; ++d )
             hd *= support;
-        return CubicSpline{ support, norm / hd };
+        const Scalar sigma = norm / hd;
+        return CubicSpline{ support, sigma, Scalar( 1 ) / support, sigma / support };
     }
 
     //! W(r)
-    KOKKOS_INLINE_FUNCTION Scalar value( Scalar r ) const
+    KOKKOS_FORCEINLINE_FUNCTION Scalar value( Scalar r ) const
     {
-        const Scalar q = r / h;
+        const Scalar q = r * inv_h;
         if ( q >= Scalar( 1 ) )
             return Scalar( 0 );
         if ( q <= Scalar( 0.5 ) )
@@ -47,19 +50,19 @@ struct CubicSpline
     }
 
     //! dW/dr
-    KOKKOS_INLINE_FUNCTION Scalar derivative( Scalar r ) const
+    KOKKOS_FORCEINLINE_FUNCTION Scalar derivative( Scalar r ) const
     {
-        const Scalar q = r / h;
+        const Scalar q = r * inv_h;
         if ( q >= Scalar( 1 ) )
             return Scalar( 0 );
         if ( q <= Scalar( 0.5 ) )
-            return sigma / h * Scalar( 6 ) * q * ( Scalar( 3 ) * q - Scalar( 2 ) );
+            return dsigma * Scalar( 6 ) * q * ( Scalar( 3 ) * q - Scalar( 2 ) );
         const Scalar s = Scalar( 1 ) - q;
-        return -sigma / h * Scalar( 6 ) * s * s;
+        return -dsigma * Scalar( 6 ) * s * s;
     }
 
     //! grad_i W(x_i - x_j) for xij = x_i - x_j, r = |xij| (zero for r == 0).
-    KOKKOS_INLINE_FUNCTION Vec<Dim, Scalar> gradient( const Vec<Dim, Scalar>& xij, Scalar r ) const
+    KOKKOS_FORCEINLINE_FUNCTION Vec<Dim, Scalar> gradient( const Vec<Dim, Scalar>& xij, Scalar r ) const
     {
         const Scalar f = r > Scalar( 0 ) ? derivative( r ) / r : Scalar( 0 );
         return xij * f;

@@ -20,8 +20,10 @@ struct WendlandC2
     static constexpr int dim = Dim;
     static constexpr const char* name = "wendland_c2";
 
-    Scalar h;     //!< support radius
-    Scalar sigma; //!< normalisation: 7/(pi h^2) in 2D, 21/(2 pi h^3) in 3D
+    Scalar h;      //!< support radius
+    Scalar sigma;  //!< normalisation: 7/(pi h^2) in 2D, 21/(2 pi h^3) in 3D
+    Scalar inv_h;  //!< 1 / h (the walks multiply, never divide, by h)
+    Scalar dsigma; //!< sigma / h, the scale of dW/dr
 
     static WendlandC2 with_support( Scalar support )
     {
@@ -30,12 +32,13 @@ struct WendlandC2
         Scalar hd = support;
         for ( int d = 1; d < Dim; ++d )
             hd *= support;
-        return WendlandC2{ support, norm / hd };
+        const Scalar sigma = norm / hd;
+        return WendlandC2{ support, sigma, Scalar( 1 ) / support, sigma / support };
     }
 
-    KOKKOS_INLINE_FUNCTION Scalar value( Scalar r ) const
+    KOKKOS_FORCEINLINE_FUNCTION Scalar value( Scalar r ) const
     {
-        const Scalar q = r / h;
+        const Scalar q = r * inv_h;
         if ( q >= Scalar( 1 ) )
             return Scalar( 0 );
         const Scalar s = Scalar( 1 ) - q;
@@ -43,16 +46,16 @@ struct WendlandC2
         return sigma * s2 * s2 * ( Scalar( 1 ) + Scalar( 4 ) * q );
     }
 
-    KOKKOS_INLINE_FUNCTION Scalar derivative( Scalar r ) const
+    KOKKOS_FORCEINLINE_FUNCTION Scalar derivative( Scalar r ) const
     {
-        const Scalar q = r / h;
+        const Scalar q = r * inv_h;
         if ( q >= Scalar( 1 ) )
             return Scalar( 0 );
         const Scalar s = Scalar( 1 ) - q;
-        return -sigma / h * Scalar( 20 ) * q * s * s * s;
+        return -dsigma * Scalar( 20 ) * q * s * s * s;
     }
 
-    KOKKOS_INLINE_FUNCTION Vec<Dim, Scalar> gradient( const Vec<Dim, Scalar>& xij, Scalar r ) const
+    KOKKOS_FORCEINLINE_FUNCTION Vec<Dim, Scalar> gradient( const Vec<Dim, Scalar>& xij, Scalar r ) const
     {
         const Scalar f = r > Scalar( 0 ) ? derivative( r ) / r : Scalar( 0 );
         return xij * f;

@@ -72,7 +72,7 @@ void shift_particles( const ExecutionSpace& space, const Vectors& x, const Vecto
     const auto srows = solid_rows;
     Kokkos::parallel_for(
         "pfsph::shift_particles", Kokkos::RangePolicy<ExecutionSpace>( space, 0, n ),
-        KOKKOS_LAMBDA( const int i ) {
+        KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
             const vec_type xi = x( i );
             const vec_type vi = v( i );
             vec_type grad_c = vec_type::zero();
@@ -139,7 +139,7 @@ void shift_particles( const ExecutionSpace& space, const Vectors& x, const Vecto
         } );
     Kokkos::parallel_for(
         "pfsph::shift_particles::copy", Kokkos::RangePolicy<ExecutionSpace>( space, 0, n ),
-        KOKKOS_LAMBDA( const int i ) {
+        KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
             x( i ) = x_out( i );
             v( i ) = v_out( i );
         } );

@@ -105,7 +105,7 @@ void detect_surface_layers( const ExecutionSpace& space, const Positions& x, con
         const Labels after = pass % 2 == 1 ? scratch : layer;  // written by this pass
         Kokkos::parallel_for(
             "pfsph::detect_surface_layers", Kokkos::RangePolicy<ExecutionSpace>( space, 0, n ),
-            KOKKOS_LAMBDA( const int i ) {
+            KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
                 const int mine = before( i );
                 if ( mine != 0 )
                 {

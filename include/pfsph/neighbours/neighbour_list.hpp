@@ -118,7 +118,7 @@ int build_neighbour_rows( const ExecutionSpace& space, NeighbourRows<ExecutionSp
     int longest = 0;
     Kokkos::parallel_reduce(
         "pfsph::build_neighbour_rows", Kokkos::RangePolicy<ExecutionSpace>( space, 0, nq ),
-        KOKKOS_LAMBDA( const int i, int& most ) {
+        KOKKOS_LAMBDA( const int i, int& most ) PFSPH_INLINE_CALLS {
             const int length = fill_neighbour_row( grid, i, xq( i ), same_set ? i : -1, xs, offsets,
                                                    table, near, far, cap, r2_small, r2_large );
             most = length > most ? length : most;
@@ -168,7 +168,7 @@ void build_neighbour_rows_pair( const ExecutionSpace& space,
     int longest_a = 0, longest_b = 0;
     Kokkos::parallel_reduce(
         "pfsph::build_neighbour_rows_pair", Kokkos::RangePolicy<ExecutionSpace>( space, 0, nq ),
-        KOKKOS_LAMBDA( const int i, int& most_a, int& most_b ) {
+        KOKKOS_LAMBDA( const int i, int& most_a, int& most_b ) PFSPH_INLINE_CALLS {
             const auto xi = xq( i );
             const int la = fill_neighbour_row( grid, i, xi, i, xq, self_offsets, a.table, a.near,
                                                a.far, cap_a, r2_small, r2_large );

@@ -547,7 +547,7 @@ class PcisphSolver
     {
         const Context c = context();
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::compute_normals", fluid_range(), KOKKOS_LAMBDA( const int i ) {
+            "pfsph::PcisphSolver::compute_normals", fluid_range(), KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
                 const vec_type xi = c.x( i );
                 const int pi = c.phase( i );
                 vec_type n = vec_type::zero();
@@ -584,7 +584,7 @@ class PcisphSolver
         }
         Kokkos::parallel_for(
             "pfsph::PcisphSolver::compute_non_pressure", fluid_range(),
-            KOKKOS_LAMBDA( const int i ) {
+            KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
                 const vec_type xi = c.x( i );
                 const vec_type vi = c.v( i );
                 vec_type a = c.gravity;
@@ -721,7 +721,7 @@ class PcisphSolver
             Kokkos::deep_copy( _space, _pb_sum, Scalar( 0 ) );
         Kokkos::parallel_reduce(
             "pfsph::PcisphSolver::correct_density", fluid_range(),
-            KOKKOS_LAMBDA( const int i, Scalar& err_sum ) {
+            KOKKOS_LAMBDA( const int i, Scalar& err_sum ) PFSPH_INLINE_CALLS {
                 if ( loop_limited( loop, slot, push_limit2 ) )
                     return;
                 const vec_type xi = c.x_pred( i );
@@ -791,7 +791,7 @@ class PcisphSolver
         const loop_view loop = _loop;
         Kokkos::parallel_reduce(
             "pfsph::PcisphSolver::compute_pressure_acceleration", fluid_range(),
-            KOKKOS_LAMBDA( const int i, Scalar& most ) {
+            KOKKOS_LAMBDA( const int i, Scalar& most ) PFSPH_INLINE_CALLS {
                 if ( loop_limited( loop, slot, push_limit2 ) )
                     return;
                 const vec_type xi = c.x( i );
@@ -973,7 +973,7 @@ class PcisphSolver
         long long near = 0, all = 0;
         Kokkos::parallel_reduce(
             "pfsph::PcisphSolver::neighbour_pairs", fluid_range(),
-            KOKKOS_LAMBDA( const int i, long long& a, long long& b ) {
+            KOKKOS_LAMBDA( const int i, long long& a, long long& b ) PFSPH_INLINE_CALLS {
                 a += fn( i ) + sn( i );
                 b += fn( i ) + ff( i ) + sn( i ) + sf( i );
             },
