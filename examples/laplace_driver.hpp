@@ -37,8 +37,9 @@ struct LaplaceParameters
     //! phase (measured: the pressure of every 7th step of a 2D R/H 3 drop gave p_mech -4.5 sk
     //! against 0.99 from every step).
     int measure_every = 1;
-    double tolerance = 0.01; //!< PCISPH density tolerance
-    bool mean_field = false; //!< design c from the uncorrected mean field (calibration runs)
+    double tolerance = 0.01;  //!< PCISPH density tolerance
+    double pair_safety = 0.4; //!< PcisphConfig::pair_force_safety
+    bool mean_field = false;  //!< design c from the uncorrected mean field (calibration runs)
     double ratio = 0; //!< > 0: design c from lambda = ratio * mean field (a candidate calibration)
     bool once_per_step = false;
     bool filter = false;
@@ -112,6 +113,7 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     cfg.interaction_radius_factor = Scalar( model.k() );
     cfg.viscosity = Scalar( par.ohnesorge * std::sqrt( par.sigma * R / par.rho ) );
     cfg.density_tolerance = Scalar( par.tolerance );
+    cfg.pair_force_safety = Scalar( par.pair_safety );
     // 1 % of t_c; the solver bounds dt by the pair forces and the viscosity itself
     cfg.dt_max = Scalar( 1e-2 * std::sqrt( par.rho * R * R * R / par.sigma ) );
     cfg.evaluation = par.once_per_step ? pfsph::InteractionEvaluation::once_per_step
@@ -131,13 +133,7 @@ DropRun run_laplace_drop( double r_over_H, double dx, const LaplaceParameters& p
     const double centre[3] = { 0, 0, 0 };
     auto x = block<Dim, Scalar>( counts, dx, centre );
     if ( par.jitter > 0 )
-    {
-        std::mt19937 rng( 12345 );
-        std::uniform_real_distribution<double> u( -par.jitter * dx, par.jitter * dx );
-        for ( auto& p : x )
-            for ( int d = 0; d < Dim; ++d )
-                p[d] += Scalar( u( rng ) );
-    }
+        jitter( x, par.jitter * dx, 12345 );
     if ( par.hexagonal && Dim == 2 )
     {
         // a disc of the same particle count cut from a hexagonal lattice of the same density
@@ -286,11 +282,12 @@ LaplaceSummary laplace_study( const std::vector<double>& radii_over_H0, int leve
         "# %dD Laplace, force %s, kernel %s, k = %.4f, h = %g dx, H/dx = %.4f, %s, %s, "
         "sigma = %g, rho = %g, Oh = %g, %g t_c (average over the last %.0f%%; Kirkwood-Buff "
         "over 1 in %d steps), "
-        "tolerance %g, lambda: %s (ratio %.4f), shifting D = %g%s\n",
+        "tolerance %g, pair-force dt safety %g, lambda: %s (ratio %.4f), shifting D = %g%s\n",
         Dim, Force::name, Kernel<Dim, double>::name, model0.k(), par.support, H0 / par.dx0,
         sizeof( Scalar ) == 4 ? "float" : "double",
         par.once_per_step ? "once_per_step" : "per_iteration", par.sigma, par.rho, par.ohnesorge,
         par.duration, 100 * ( 1 - par.average_from ), par.measure_every, par.tolerance,
+        par.pair_safety,
         model0.source() == pfsph::LambdaSource::measured     ? "measured table"
         : model0.source() == pfsph::LambdaSource::mean_field ? "mean field"
         : model0.source() == pfsph::LambdaSource::given      ? "given ratio (--ratio)"
@@ -432,6 +429,7 @@ int laplace_main( int argc, char** argv, const std::vector<double>& radii, int l
     par.ohnesorge = o.number( "--oh", 0.1 );
     par.duration = o.number( "--tc", 3.0 );
     par.tolerance = o.number( "--tolerance", 0.01 );
+    par.pair_safety = o.number( "--pair-safety", 0.4 );
     par.mean_field = o.has( "--calibrate" );
     par.ratio = o.number( "--ratio", 0.0 );
     par.measure_every = static_cast<int>( o.number( "--measure-every", 1 ) );

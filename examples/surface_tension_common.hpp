@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -123,6 +124,18 @@ std::vector<Vec<Dim, Scalar>> block( const int* n, double dx, const double* cent
                 x.push_back( p );
             }
     return x;
+}
+
+//! Moves every point by a uniform random offset in [-amplitude, amplitude] per axis (a
+//! reproducible start that differs from the lattice: `seed` picks the draw).
+template <int Dim, class Scalar>
+void jitter( std::vector<Vec<Dim, Scalar>>& x, double amplitude, unsigned seed )
+{
+    std::mt19937 rng( seed );
+    std::uniform_real_distribution<double> u( -amplitude, amplitude );
+    for ( auto& p : x )
+        for ( int d = 0; d < Dim; ++d )
+            p[d] += Scalar( u( rng ) );
 }
 
 //! Host copies of the fluid state.

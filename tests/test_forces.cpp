@@ -608,6 +608,18 @@ TYPED_TEST( ForceTest, TimeStepBoundsPairForcesAndViscosity )
     const double design = pfsph::interaction_time_step( c_aa, rho, dx, Dim, k );
     EXPECT_NEAR( double( single.interaction_dt() ), design, 0.05 * design );
 
+    // the safety factor scales the bound; outside (0, 1] the configuration is refused
+    auto safer = config;
+    safer.pair_force_safety = Scalar( 0.2 );
+    SolverOf<TypeParam, pfsph::CosineForce> half( safer, { { "water", true, rho } }, one );
+    EXPECT_NEAR( double( half.interaction_dt() ), 0.5 * double( single.interaction_dt() ),
+                 tolerance<Scalar>( 1e-12, 1e-6 ) * double( single.interaction_dt() ) );
+    for ( const double bad : { 0.0, -0.1, 1.5, std::nan( "" ) } )
+    {
+        safer.pair_force_safety = Scalar( bad );
+        EXPECT_THROW( safer.validate(), std::invalid_argument ) << "pair_force_safety " << bad;
+    }
+
     // no force: no pair bound; viscosity: 0.03 h^2 / nu
     config.viscosity = Scalar( 1.0 );
     SolverOf<TypeParam, pfsph::NoForce> plain( config, { { "water", true, rho } } );

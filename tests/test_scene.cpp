@@ -559,6 +559,14 @@ TEST_P( SceneTest, GeometryAndTimeErrors )
     scene["time"] = { { "cfl", 0.5 } };
     expect_error( scene, "time.end", "required field missing" );
     scene = base_scene( dim() );
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).time.pair_force_safety, 0.4 );
+    scene["time"] = { { "end", 1.0 }, { "pair_force_safety", 0.2 } };
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).time.pair_force_safety, 0.2 );
+    scene["time"] = { { "end", 1.0 }, { "pair_force_safety", 0.0 } };
+    expect_error( scene, "time.pair_force_safety", "(0, 1]" );
+    scene["time"] = { { "end", 1.0 }, { "pair_force_safety", 1.5 } };
+    expect_error( scene, "time.pair_force_safety", "(0, 1]" );
+    scene = base_scene( dim() );
     scene["solver"] = { { "min_iterations", 10 }, { "max_iterations", 5 } };
     expect_error( scene, "solver.max_iterations", "an integer in [10," );
     scene = base_scene( dim() );

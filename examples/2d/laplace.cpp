@@ -9,6 +9,7 @@
 //!                [--shift D] [--shift-v] (particle shifting, docs/PAIRWISE_FORCE.md 6c)
 //!                [--ratio r] (c from lambda = r * mean field: checks a candidate calibration)
 //!                [--measure-every n] (Kirkwood-Buff tension over 1 in n steps, at random)
+//!                [--pair-safety 0.4] (PcisphConfig::pair_force_safety, the pair-force dt bound)
 //! (--kernel wendland runs in double.)
 //! --calibrate designs c with the uncorrected mean-field lambda and prints the measured ratio
 //! that calibration.hpp ships; without it c comes from the shipped table and the goal is

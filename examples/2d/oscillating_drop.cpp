@@ -8,12 +8,23 @@
 //! the Laplace fit of examples/2d/laplace.cpp at this R/H). Cosine force, default k, h = 2 dx,
 //! double precision. The viscous shift of the frequency, 1 - sqrt(1 - (gamma/omega)^2) with
 //! gamma = 4 nu / R^2 (2D, n = 2), is below 0.1 % at Oh = 0.01.
+//! The goal's period is T_fit: a damped cosine plus offset fitted to D(t) over the whole record
+//! (peaks and crossings of a signal damped by half per period scatter by a few per cent). The
+//! program also measures the relaxed drop's own tension sigma_own (the mechanical pressure of
+//! r < R/2 over the last capillary time of the relaxation, times R: examples/2d/laplace's
+//! measure) and prints the period against T(sigma_own) beside T(sigma_eff).
 //!
 //! Usage: oscillating_drop [--radii 5,7.07,10] [--eps 0.05] [--oh 0.01] [--periods 3]
 //!                         [--sigma-eff 1.0] [--once] [--force cosine|akinci]
 //!                         [--support 2] [--kernel cubic|wendland] [--trace]
 //!                         [--shift D] [--shift-v] [--k K]
-//!                         [--tolerance 0.01] [--min-iterations 2] (PCISPH, after the relaxation too)
+//!                         [--tolerance 0.01] [--min-iterations 2] (PCISPH, after the relaxation
+//!                         too)
+//!                         [--dt-max 0.01] (the step's upper bound in capillary times)
+//!                         [--pair-safety 0.4] (PcisphConfig::pair_force_safety)
+//!                         [--jitter a --seed n] (start: the square moved by up to a dx at random)
+//!                         [--start stretch|velocity] (released stretched, or round with the
+//!                         mode-2 strain rate eps omega (x, -y))
 //! --shift D turns on particle shifting (PcisphConfig::particle_shifting) in both phases,
 //! --shift-v its velocity correction.
 //! --k sets the interaction radius factor (0: the default (80/30)^(1/2)).
@@ -34,9 +45,96 @@ namespace
 
 using V = pfsph::Vec<2, double>;
 
+constexpr double design_sigma = 0.07; //!< N/m
+
+//! Least-squares fit of D(t) = e^(-g t) (a cos(w t) + b sin(w t)) + c: for each (w, g) of a
+//! grid the linear part (a, b, c) is exact (3 x 3 normal equations); the grid is refined three
+//! times around its best point. Uses the whole record, so a frozen offset (c) and the damping
+//! (g) do not bias the period the way single peaks or zero crossings do.
+struct DampedFit
+{
+    double omega = 0, decay = 0, rms = 0;
+};
+
+DampedFit fit_damped_cosine( const std::vector<double>& t, const std::vector<double>& d,
+                             double omega_guess )
+{
+    auto residual = [&]( double w, double g ) {
+        double m[3][3] = {}, r[3] = {};
+        for ( std::size_t i = 0; i < t.size(); ++i )
+        {
+            const double e = std::exp( -g * t[i] );
+            const double f[3] = { e * std::cos( w * t[i] ), e * std::sin( w * t[i] ), 1.0 };
+            for ( int p = 0; p < 3; ++p )
+            {
+                r[p] += f[p] * d[i];
+                for ( int q = 0; q < 3; ++q )
+                    m[p][q] += f[p] * f[q];
+            }
+        }
+        // Cramer's rule on the symmetric 3 x 3 system
+        auto det = []( const double a[3][3] ) {
+            return a[0][0] * ( a[1][1] * a[2][2] - a[1][2] * a[2][1] ) -
+                   a[0][1] * ( a[1][0] * a[2][2] - a[1][2] * a[2][0] ) +
+                   a[0][2] * ( a[1][0] * a[2][1] - a[1][1] * a[2][0] );
+        };
+        const double dm = det( m );
+        if ( !( std::fabs( dm ) > 0 ) )
+            return 1e300;
+        double x[3];
+        for ( int k = 0; k < 3; ++k )
+        {
+            double a[3][3];
+            for ( int p = 0; p < 3; ++p )
+                for ( int q = 0; q < 3; ++q )
+                    a[p][q] = q == k ? r[p] : m[p][q];
+            x[k] = det( a ) / dm;
+        }
+        double sum = 0;
+        for ( std::size_t i = 0; i < t.size(); ++i )
+        {
+            const double e = std::exp( -g * t[i] );
+            const double model =
+                e * ( x[0] * std::cos( w * t[i] ) + x[1] * std::sin( w * t[i] ) ) + x[2];
+            sum += ( d[i] - model ) * ( d[i] - model );
+        }
+        return sum;
+    };
+    DampedFit best;
+    double w_lo = 0.5 * omega_guess, w_hi = 1.6 * omega_guess;
+    double g_lo = 0.0, g_hi = 0.6 * omega_guess;
+    double best_sum = 1e300;
+    for ( int round = 0; round < 4; ++round )
+    {
+        const int nw = 48, ng = 24;
+        for ( int a = 0; a <= nw; ++a )
+            for ( int b = 0; b <= ng; ++b )
+            {
+                const double w = w_lo + ( w_hi - w_lo ) * a / nw;
+                const double g = g_lo + ( g_hi - g_lo ) * b / ng;
+                const double sum = residual( w, g );
+                if ( sum < best_sum )
+                {
+                    best_sum = sum;
+                    best.omega = w;
+                    best.decay = g;
+                }
+            }
+        const double dw = 2 * ( w_hi - w_lo ) / nw, dg = 2 * ( g_hi - g_lo ) / ng;
+        w_lo = best.omega - dw;
+        w_hi = best.omega + dw;
+        g_lo = std::max( 0.0, best.decay - dg );
+        g_hi = best.decay + dg;
+    }
+    best.rms = std::sqrt( best_sum / double( std::max<std::size_t>( 1, t.size() ) ) );
+    return best;
+}
+
 struct Result
 {
-    double R = 0, period_ke = 0, period_shape = 0, analytic = 0, amplitude_decay = 0;
+    double R = 0, period_ke = 0, period_shape = 0, period_fit = 0, fit_decay = 0, fit_rms = 0;
+    double analytic = 0, amplitude_decay = 0;
+    double sigma_own = 0; //!< the relaxed drop's Laplace tension (mechanical pressure x R)
     int particles = 0, ke_peaks = 0, crossings = 0;
     long long steps = 0;
     double wall = 0;
@@ -48,7 +146,7 @@ Result run( double r_over_H, const st::Options& o )
 {
     using Solver = pfsph::PcisphSolver<2, double, Kokkos::DefaultExecutionSpace, Kernel, Force>;
     Result out;
-    const double rho = 1000, sigma = 0.07, dx = 1e-4;
+    const double rho = 1000, sigma = design_sigma, dx = 1e-4;
     const double support = o.number( "--support", 2.0 );
     const pfsph::SurfaceTensionModel model( 2, pfsph::force_shape_of<Force>::value, dx,
                                             o.number( "--k", 0.0 ), support, false,
@@ -69,7 +167,8 @@ Result run( double r_over_H, const st::Options& o )
         cfg.interaction_radius_factor = model.k();
         cfg.viscosity = oh * std::sqrt( sigma * R / rho );
         // the solver bounds dt by the pair forces and the viscosity itself
-        cfg.dt_max = 1e-2 * tc;
+        cfg.dt_max = o.number( "--dt-max", 1e-2 ) * tc;
+        cfg.pair_force_safety = o.number( "--pair-safety", 0.4 );
         if ( o.has( "--once" ) )
             cfg.evaluation = pfsph::InteractionEvaluation::once_per_step;
         cfg.density_tolerance = o.number( "--tolerance", 0.01 );
@@ -87,32 +186,57 @@ Result run( double r_over_H, const st::Options& o )
         const int counts[3] = { n, n, 1 };
         const double centre[3] = { 0, 0, 0 };
         auto x = st::block<2, double>( counts, dx, centre );
+        if ( o.number( "--jitter", 0.0 ) > 0 )
+            st::jitter( x, o.number( "--jitter", 0.0 ) * dx,
+                        static_cast<unsigned>( o.number( "--seed", 1 ) ) );
         relax.set_particles( x, std::vector<V>( x.size(), V::zero() ),
                              std::vector<int>( x.size(), 0 ) );
         out.particles = static_cast<int>( x.size() );
     }
+    double own_sum = 0, own_weight = 0;
     while ( relax.time() < 3.0 * tc )
     {
         ++out.steps;
-        if ( relax.step().status != pfsph::StepReport::Status::ok )
+        const pfsph::StepReport report = relax.step();
+        if ( report.status != pfsph::StepReport::Status::ok )
         {
             out.blown_up = true;
             return out;
         }
+        // the relaxed drop's own tension: the dt-weighted mean mechanical pressure of r < R/2
+        // over the last capillary time, times R (the Laplace measure of examples/2d/laplace)
+        if ( relax.time() > 2.0 * tc )
+        {
+            const auto sn = st::snapshot( relax );
+            const auto m = st::measure_drop( sn, R );
+            const auto mp = st::mechanical_pressure( relax, sn, m.centre, 0.5 * R, c_aa, rho );
+            own_sum += report.dt * ( mp[0] + mp[1] );
+            own_weight += report.dt;
+        }
     }
-    // 2. stretch (area-preserving), release at rest at low viscosity
+    out.sigma_own = own_weight > 0 ? own_sum / own_weight * R : 0.0;
+    // 2. stretch (area-preserving) and release at rest, or (--start velocity) give the circle
+    // the mode-2 strain rate eps omega (x, -y) (divergence-free; no initial lattice strain)
     auto s = st::snapshot( relax );
     const auto m0 = st::measure_drop( s, R );
     const double eps = o.number( "--eps", 0.05 );
-    for ( auto& p : s.x )
+    const double omega = std::sqrt( 6.0 * sigma / ( rho * R * R * R ) );
+    const bool velocity_start = o.text( "--start", "stretch" ) == "velocity";
+    std::vector<V> v0( s.x.size(), V::zero() );
+    for ( std::size_t i = 0; i < s.x.size(); ++i )
     {
-        p[0] = m0.centre[0] + ( p[0] - m0.centre[0] ) * ( 1 + eps );
-        p[1] = m0.centre[1] + ( p[1] - m0.centre[1] ) / ( 1 + eps );
+        auto& p = s.x[i];
+        if ( velocity_start )
+            v0[i] = V{ { eps * omega * ( p[0] - m0.centre[0] ),
+                         -eps * omega * ( p[1] - m0.centre[1] ) } };
+        else
+        {
+            p[0] = m0.centre[0] + ( p[0] - m0.centre[0] ) * ( 1 + eps );
+            p[1] = m0.centre[1] + ( p[1] - m0.centre[1] ) / ( 1 + eps );
+        }
     }
     Solver solver( config( o.number( "--oh", 0.01 ) ), phases, c );
-    solver.set_particles( s.x, std::vector<V>( s.x.size(), V::zero() ),
-                          std::vector<int>( s.x.size(), 0 ) );
-    const double omega = std::sqrt( 6.0 * sigma / ( rho * R * R * R ) );
+    solver.set_particles( s.x, v0, std::vector<int>( s.x.size(), 0 ) );
     out.analytic = 2 * pfsph::pi<double> / omega;
     const double t_end = o.number( "--periods", 3.0 ) * out.analytic;
     std::vector<double> t, ke, def;
@@ -167,6 +291,19 @@ Result run( double r_over_H, const st::Options& o )
         out.period_ke = 2.0 * ( peaks.back() - peaks.front() ) / double( peaks.size() - 1 );
     if ( cross.size() >= 2 )
         out.period_shape = 2.0 * ( cross.back() - cross.front() ) / double( cross.size() - 1 );
+    {
+        // the fit over every 4th sample (thousands of steps per period)
+        std::vector<double> ts, ds;
+        for ( std::size_t i = 0; i < t.size(); i += 4 )
+        {
+            ts.push_back( t[i] - t.front() );
+            ds.push_back( def[i] );
+        }
+        const DampedFit f = fit_damped_cosine( ts, ds, 2 * pfsph::pi<double> / out.analytic );
+        out.period_fit = 2 * pfsph::pi<double> / f.omega;
+        out.fit_decay = f.decay * out.analytic; // e-folds per analytic period
+        out.fit_rms = f.rms;
+    }
     // decay of the deformation amplitude over the run (max |D| in the first and last period)
     double first = 0, last = 0;
     for ( std::size_t i = 0; i < t.size(); ++i )
@@ -193,14 +330,16 @@ int main( int argc, char** argv )
         "# 2D oscillating drop n = 2, force %s, kernel %s, k = %g (0: default), h = %g dx, double, "
         "%s, "
         "eps = %g, Oh = %g, sigma = 0.07, rho = 1000; sigma_eff / sigma = %g for the second "
-        "analytic period; shifting D = %g%s\n",
+        "analytic period; shifting D = %g%s; pair-force dt safety %g\n",
         force.c_str(), o.text( "--kernel", "cubic" ).c_str(), o.number( "--k", 0.0 ),
         o.number( "--support", 2.0 ), o.has( "--once" ) ? "once_per_step" : "per_iteration",
         o.number( "--eps", 0.05 ), o.number( "--oh", 0.01 ), ratio, o.number( "--shift", 0.0 ),
-        o.has( "--shift-v" ) ? " with velocity correction" : "" );
+        o.has( "--shift-v" ) ? " with velocity correction" : "", o.number( "--pair-safety", 0.4 ) );
+    std::printf( "# T_fit: damped cosine fitted to the deformation over the whole record (the "
+                 "goal's measure); T_ke: KE peaks; T_shape: zero crossings of D\n" );
     std::printf(
-        "#  R/H   R/dx      N  T_ke/T_sigma  err[%%]  T_ke/T_eff  err[%%]  T_shape/T_sigma  "
-        "KE_peaks  D_last/D_first  steps  wall[s]\n" );
+        "#  R/H   R/dx      N  T_fit/T_sigma  T_fit/T_eff  err[%%]  decay/T  sigma_own/sigma  "
+        "T_fit/T_own  T_ke/T_sigma  T_shape/T_sigma  KE_peaks  D_last/D_first  steps  wall[s]\n" );
     int met = 0, total = 0;
     for ( double rH : radii )
     {
@@ -211,16 +350,18 @@ int main( int argc, char** argv )
                              : ( wendland ? run<pfsph::CosineForce, pfsph::WendlandC2>( rH, o )
                                           : run<pfsph::CosineForce>( rH, o ) );
         const double t_eff = r.analytic / std::sqrt( ratio );
-        const double e1 = 100 * ( r.period_ke / r.analytic - 1 );
-        const double e2 = 100 * ( r.period_ke / t_eff - 1 );
-        std::printf( "%6.2f %6.1f %6d %13.4f %7.2f %11.4f %7.2f %16.4f %9d %15.3f %6lld %8.1f %s\n",
-                     rH, r.R / 1e-4, r.particles, r.period_ke / r.analytic, e1, r.period_ke / t_eff,
-                     e2, r.period_shape / r.analytic, r.ke_peaks, r.amplitude_decay, r.steps,
-                     r.wall, r.blown_up ? "BLOWN UP" : "" );
+        const double err = 100 * ( r.period_fit / t_eff - 1 );
+        const double own = r.sigma_own / design_sigma;
+        std::printf( "%6.2f %6.1f %6d %14.4f %12.4f %7.2f %8.3f %16.4f %12.4f %13.4f %16.4f %9d "
+                     "%15.3f %6lld %8.1f %s\n",
+                     rH, r.R / 1e-4, r.particles, r.period_fit / r.analytic, r.period_fit / t_eff,
+                     err, r.fit_decay, own, r.period_fit / r.analytic * std::sqrt( own ),
+                     r.period_ke / r.analytic, r.period_shape / r.analytic, r.ke_peaks,
+                     r.amplitude_decay, r.steps, r.wall, r.blown_up ? "BLOWN UP" : "" );
         std::fflush( stdout );
         ++total;
-        met += ( !r.blown_up && std::fabs( e2 ) < 3.0 ) ? 1 : 0;
+        met += ( !r.blown_up && std::fabs( err ) < 3.0 ) ? 1 : 0;
     }
-    std::printf( "# goal |T_ke / T(sigma_eff) - 1| < 3 %%: met for %d of %d radii\n", met, total );
+    std::printf( "# goal |T_fit / T(sigma_eff) - 1| < 3 %%: met for %d of %d radii\n", met, total );
     return 0;
 }

@@ -9,6 +9,7 @@
 //!                [--shift D] [--shift-v] (particle shifting, docs/PAIRWISE_FORCE.md 6c)
 //!                [--ratio r] (c from lambda = r * mean field: checks a candidate calibration)
 //!                [--measure-every n] (Kirkwood-Buff tension over 1 in n steps, at random)
+//!                [--pair-safety 0.4] (PcisphConfig::pair_force_safety, the pair-force dt bound)
 //! Precision: float by default in 3D (double with --double).
 
 #include "../laplace_driver.hpp"

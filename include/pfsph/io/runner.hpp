@@ -198,6 +198,7 @@ PcisphConfig<Dim, Scalar> pcisph_config( const SceneSpec& spec )
     config.max_iterations = spec.solver.max_iterations;
     config.cfl = Scalar( spec.time.cfl );
     config.dt_max = Scalar( spec.time.dt_max );
+    config.pair_force_safety = Scalar( spec.time.pair_force_safety );
     config.dt_min = Scalar( spec.time.dt_min );
     config.interaction_radius_factor = Scalar( spec.interaction.k );
     config.evaluation = spec.interaction.evaluation == "once_per_step"
@@ -877,6 +878,7 @@ class SceneRun
         summary["force"] = _spec.interaction.force;
         summary["filter"] = _spec.interaction.filter.enabled && _spec.interaction.force != "none";
         summary["surface_area_minimisation"] = _spec.interaction.surface_area_minimisation;
+        summary["pair_force_safety"] = _spec.time.pair_force_safety;
         summary["execution_space"] = Kokkos::DefaultExecutionSpace::name();
         summary["concurrency"] = Kokkos::DefaultExecutionSpace().concurrency();
         summary["particles"] = { { "fluid", _initial_fluid },

@@ -62,7 +62,8 @@ struct CubicSpline
     }
 
     //! grad_i W(x_i - x_j) for xij = x_i - x_j, r = |xij| (zero for r == 0).
-    KOKKOS_FORCEINLINE_FUNCTION Vec<Dim, Scalar> gradient( const Vec<Dim, Scalar>& xij, Scalar r ) const
+    KOKKOS_FORCEINLINE_FUNCTION Vec<Dim, Scalar> gradient( const Vec<Dim, Scalar>& xij,
+                                                           Scalar r ) const
     {
         const Scalar f = r > Scalar( 0 ) ? derivative( r ) / r : Scalar( 0 );
         return xij * f;

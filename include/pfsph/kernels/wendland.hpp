@@ -55,7 +55,8 @@ struct WendlandC2
         return -dsigma * Scalar( 20 ) * q * s * s * s;
     }
 
-    KOKKOS_FORCEINLINE_FUNCTION Vec<Dim, Scalar> gradient( const Vec<Dim, Scalar>& xij, Scalar r ) const
+    KOKKOS_FORCEINLINE_FUNCTION Vec<Dim, Scalar> gradient( const Vec<Dim, Scalar>& xij,
+                                                           Scalar r ) const
     {
         const Scalar f = r > Scalar( 0 ) ? derivative( r ) / r : Scalar( 0 );
         return xij * f;

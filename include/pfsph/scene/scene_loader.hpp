@@ -463,11 +463,13 @@ inline void read_solid_blocks( SceneSpec& spec, const ObjectReader& root )
 inline void read_time( SceneSpec& spec, const ObjectReader& root )
 {
     ObjectReader reader( root.get( "time", "an object { \"end\": ... }" ), "time", root.source(),
-                         { "end", "cfl", "dt_max", "dt_min", "dt" } );
+                         { "end", "cfl", "dt_max", "dt_min", "dt", "pair_force_safety" } );
     TimeSpec& time = spec.time;
     time.end = reader.number( "end", positive() );
     time.cfl = reader.number( "cfl", interval( 0.0, 1.0, false, true ), time.cfl );
     time.dt_max = reader.number( "dt_max", positive(), time.dt_max );
+    time.pair_force_safety = reader.number( "pair_force_safety", interval( 0.0, 1.0, false, true ),
+                                            time.pair_force_safety );
     time.dt_min = reader.number( "dt_min", positive(), std::min( time.dt_min, time.dt_max ) );
     if ( !( time.dt_min <= time.dt_max ) )
         reader.fail( "dt_min",

@@ -52,11 +52,12 @@ struct PhaseSpec
 //! Time integration: adaptive CFL step in [dt_min, dt_max] unless a fixed `dt` is requested.
 struct TimeSpec
 {
-    double end = 0.0;         //!< simulated time, > 0
-    double cfl = 0.4;         //!< Courant number, in (0, 1]
-    double dt_max = 1e-3;     //!< upper bound of the adaptive step
-    double dt_min = 1e-8;     //!< lower bound of the adaptive step, < dt_max
-    std::optional<double> dt; //!< fixed step request; empty = adaptive
+    double end = 0.0;               //!< simulated time, > 0
+    double cfl = 0.4;               //!< Courant number, in (0, 1]
+    double dt_max = 1e-3;           //!< upper bound of the adaptive step
+    double dt_min = 1e-8;           //!< lower bound of the adaptive step, < dt_max
+    double pair_force_safety = 0.4; //!< PcisphConfig::pair_force_safety, in (0, 1]
+    std::optional<double> dt;       //!< fixed step request; empty = adaptive
 };
 
 //! Pressure solver parameters.

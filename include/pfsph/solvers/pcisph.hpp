@@ -547,7 +547,8 @@ class PcisphSolver
     {
         const Context c = context();
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::compute_normals", fluid_range(), KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
+            "pfsph::PcisphSolver::compute_normals", fluid_range(),
+            KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
                 const vec_type xi = c.x( i );
                 const int pi = c.phase( i );
                 vec_type n = vec_type::zero();
@@ -953,10 +954,11 @@ class PcisphSolver
     //! gamma: the lattice normalisation of the pressure gradient
     Scalar gradient_normalisation() const { return _gradient_normalisation; }
     Scalar max_speed() const { return _max_speed; }
-    //! Pair-force time-step bound 0.4 sqrt(dx / (N_H max(c m))) (0 without a force): the pair
-    //! forces are stiff springs that balance in the bulk, so the acceleration limit does not
-    //! see them. N_H: lattice sites within H; c m: the largest c_ab m_b over fluid and solid
-    //! partners (solids with V0). Same as interaction_time_step() of calibration.hpp.
+    //! Pair-force time-step bound s sqrt(dx / (N_H max(c m))) (s: pair_force_safety, 0.4 by
+    //! default; 0 without a force): the pair forces are stiff springs that balance in the bulk,
+    //! so the acceleration limit does not see them. N_H: lattice sites within H; c m: the
+    //! largest c_ab m_b over fluid and solid partners (solids with V0). Same as
+    //! interaction_time_step() of calibration.hpp.
     Scalar interaction_dt() const { return _interaction_dt; }
     const execution_space& space() const { return _space; }
 
@@ -1125,8 +1127,9 @@ class PcisphSolver
         _interaction_dt = Force::enabled ? interaction_time_bound() : Scalar( 0 );
     }
 
-    //! The pair-force bound of interaction_dt(): 0.4 sqrt(dx / (n_H max c m)), with the largest
-    //! coupling of the host tables (c_ab m_b, c_aw rho_a V0) and n_H the lattice sites within H.
+    //! The pair-force bound of interaction_dt(): s sqrt(dx / (n_H max c m)) (s: pair_force_safety),
+    //! with the largest coupling of the host tables (c_ab m_b, c_aw rho_a V0) and n_H the lattice
+    //! sites within H.
     Scalar interaction_time_bound() const
     {
         const int np = static_cast<int>( _phases.size() );
@@ -1137,7 +1140,8 @@ class PcisphSolver
                                  double( _solid_coupling_host( a, b ) * _v0 ) } );
         if ( !( cm > 0 ) || _interaction_sites == 0 )
             return Scalar( 0 );
-        return Scalar( 0.4 * std::sqrt( double( _config.spacing ) / ( _interaction_sites * cm ) ) );
+        return Scalar( double( _config.pair_force_safety ) *
+                       std::sqrt( double( _config.spacing ) / ( _interaction_sites * cm ) ) );
     }
 
     //! V0 = 1 / sum_lattice W and K = |sum grad W|^2 + sum |grad W|^2 on a full lattice of

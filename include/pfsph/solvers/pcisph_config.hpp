@@ -77,6 +77,10 @@ struct PcisphConfig
     int min_iterations = 2;
     int max_iterations = 50;
     Scalar cfl = Scalar( 0.4 ); //!< dt <= cfl * dx / max|v|
+    //! s of the pair-force bound dt <= s sqrt(dx / (n_H max c m)) (PcisphSolver::interaction_dt).
+    //! 0.4 keeps drops stable and quiet (0.8 lets surface layers slide, 1.8 blows up); 0.2
+    //! lengthens a 2D drop's mode-2 period by 3 % (docs/PAIRWISE_FORCE.md 6j).
+    Scalar pair_force_safety = Scalar( 0.4 );
     Scalar dt_max = Scalar( 1e-3 );
     Scalar dt_min = Scalar( 1e-7 );
     Scalar interaction_radius_factor = Scalar( default_interaction_radius_factor<Dim>() ); //!< k
@@ -121,6 +125,8 @@ struct PcisphConfig
             fail( "need 1 <= min_iterations <= max_iterations" );
         if ( !positive( cfl ) || cfl > Scalar( 1 ) )
             fail( "cfl must be in (0, 1]" );
+        if ( !positive( pair_force_safety ) || pair_force_safety > Scalar( 1 ) )
+            fail( "pair_force_safety must be in (0, 1]" );
         if ( !positive( dt_min ) || !positive( dt_max ) || dt_max < dt_min )
             fail( "need 0 < dt_min <= dt_max" );
         if ( !std::isfinite( double( interaction_radius_factor ) ) ||
