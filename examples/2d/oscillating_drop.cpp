@@ -38,6 +38,7 @@
 #include <Kokkos_Core.hpp>
 
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 namespace
@@ -227,8 +228,8 @@ Result run( double r_over_H, const st::Options& o )
     {
         auto& p = s.x[i];
         if ( velocity_start )
-            v0[i] = V{ { eps * omega * ( p[0] - m0.centre[0] ),
-                         -eps * omega * ( p[1] - m0.centre[1] ) } };
+            v0[i] = V{
+                { eps * omega * ( p[0] - m0.centre[0] ), -eps * omega * ( p[1] - m0.centre[1] ) } };
         else
         {
             p[0] = m0.centre[0] + ( p[0] - m0.centre[0] ) * ( 1 + eps );
@@ -326,6 +327,9 @@ int main( int argc, char** argv )
     const auto radii = o.numbers( "--radii", "5,7.07,10" );
     const double ratio = o.number( "--sigma-eff", 1.0 );
     const std::string force = o.text( "--force", "cosine" );
+    const std::string start = o.text( "--start", "stretch" );
+    if ( start != "stretch" && start != "velocity" )
+        throw std::invalid_argument( "--start must be stretch or velocity, got " + start );
     std::printf(
         "# 2D oscillating drop n = 2, force %s, kernel %s, k = %g (0: default), h = %g dx, double, "
         "%s, "
