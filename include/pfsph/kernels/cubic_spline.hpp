@@ -23,7 +23,7 @@ struct CubicSpline
 
     Scalar h;      //!< support radius
     Scalar sigma;  //!< normalisation: 40/(7 pi h^2) in 2D, 8/(pi h^3) in 3D
-    Scalar inv_h;  //!< 1 / h (the walks multiply, never divide, by h)
+    Scalar inv_h;  //!< 1 / h (the walks multiply, never divide, by h); build with with_support()
     Scalar dsigma; //!< sigma / h, the scale of dW/dr
 
     static CubicSpline with_support( Scalar support )

@@ -22,7 +22,7 @@ struct WendlandC2
 
     Scalar h;      //!< support radius
     Scalar sigma;  //!< normalisation: 7/(pi h^2) in 2D, 21/(2 pi h^3) in 3D
-    Scalar inv_h;  //!< 1 / h (the walks multiply, never divide, by h)
+    Scalar inv_h;  //!< 1 / h (the walks multiply, never divide, by h); build with with_support()
     Scalar dsigma; //!< sigma / h, the scale of dW/dr
 
     static WendlandC2 with_support( Scalar support )
