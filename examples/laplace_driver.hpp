@@ -37,9 +37,10 @@ struct LaplaceParameters
     //! phase (measured: the pressure of every 7th step of a 2D R/H 3 drop gave p_mech -4.5 sk
     //! against 0.99 from every step).
     int measure_every = 1;
-    double tolerance = 0.01;  //!< PCISPH density tolerance
-    double pair_safety = 0.4; //!< PcisphConfig::pair_force_safety
-    bool mean_field = false;  //!< design c from the uncorrected mean field (calibration runs)
+    double tolerance = 0.01; //!< PCISPH density tolerance
+    //! PcisphConfig::pair_force_safety (the solver's default unless --pair-safety)
+    double pair_safety = double( pfsph::PcisphConfig<2, double>{}.pair_force_safety );
+    bool mean_field = false; //!< design c from the uncorrected mean field (calibration runs)
     double ratio = 0; //!< > 0: design c from lambda = ratio * mean field (a candidate calibration)
     bool once_per_step = false;
     bool filter = false;
@@ -429,7 +430,7 @@ int laplace_main( int argc, char** argv, const std::vector<double>& radii, int l
     par.ohnesorge = o.number( "--oh", 0.1 );
     par.duration = o.number( "--tc", 3.0 );
     par.tolerance = o.number( "--tolerance", 0.01 );
-    par.pair_safety = o.number( "--pair-safety", 0.4 );
+    par.pair_safety = o.number( "--pair-safety", par.pair_safety );
     par.mean_field = o.has( "--calibrate" );
     par.ratio = o.number( "--ratio", 0.0 );
     par.measure_every = static_cast<int>( o.number( "--measure-every", 1 ) );

@@ -48,13 +48,20 @@ using V = pfsph::Vec<2, double>;
 
 constexpr double design_sigma = 0.07; //!< N/m
 
+//! --pair-safety, defaulting to the solver's own default
+double pair_safety( const st::Options& o )
+{
+    return o.number( "--pair-safety",
+                     double( pfsph::PcisphConfig<2, double>{}.pair_force_safety ) );
+}
+
 //! Least-squares fit of D(t) = e^(-g t) (a cos(w t) + b sin(w t)) + c: for each (w, g) of a
 //! grid the linear part (a, b, c) is exact (3 x 3 normal equations); the grid is refined three
 //! times around its best point. Uses the whole record, so a frozen offset (c) and the damping
 //! (g) do not bias the period the way single peaks or zero crossings do.
 struct DampedFit
 {
-    double omega = 0, decay = 0, rms = 0;
+    double omega = 0, decay = 0;
 };
 
 DampedFit fit_damped_cosine( const std::vector<double>& t, const std::vector<double>& d,
@@ -127,13 +134,12 @@ DampedFit fit_damped_cosine( const std::vector<double>& t, const std::vector<dou
         g_lo = std::max( 0.0, best.decay - dg );
         g_hi = best.decay + dg;
     }
-    best.rms = std::sqrt( best_sum / double( std::max<std::size_t>( 1, t.size() ) ) );
     return best;
 }
 
 struct Result
 {
-    double R = 0, period_ke = 0, period_shape = 0, period_fit = 0, fit_decay = 0, fit_rms = 0;
+    double R = 0, period_ke = 0, period_shape = 0, period_fit = 0, fit_decay = 0;
     double analytic = 0, amplitude_decay = 0;
     double sigma_own = 0; //!< the relaxed drop's Laplace tension (mechanical pressure x R)
     int particles = 0, ke_peaks = 0, crossings = 0;
@@ -169,7 +175,7 @@ Result run( double r_over_H, const st::Options& o )
         cfg.viscosity = oh * std::sqrt( sigma * R / rho );
         // the solver bounds dt by the pair forces and the viscosity itself
         cfg.dt_max = o.number( "--dt-max", 1e-2 ) * tc;
-        cfg.pair_force_safety = o.number( "--pair-safety", 0.4 );
+        cfg.pair_force_safety = pair_safety( o );
         if ( o.has( "--once" ) )
             cfg.evaluation = pfsph::InteractionEvaluation::once_per_step;
         cfg.density_tolerance = o.number( "--tolerance", 0.01 );
@@ -187,9 +193,8 @@ Result run( double r_over_H, const st::Options& o )
         const int counts[3] = { n, n, 1 };
         const double centre[3] = { 0, 0, 0 };
         auto x = st::block<2, double>( counts, dx, centre );
-        if ( o.number( "--jitter", 0.0 ) > 0 )
-            st::jitter( x, o.number( "--jitter", 0.0 ) * dx,
-                        static_cast<unsigned>( o.number( "--seed", 1 ) ) );
+        if ( const double a = o.number( "--jitter", 0.0 ); a > 0 )
+            st::jitter( x, a * dx, static_cast<unsigned>( o.number( "--seed", 1 ) ) );
         relax.set_particles( x, std::vector<V>( x.size(), V::zero() ),
                              std::vector<int>( x.size(), 0 ) );
         out.particles = static_cast<int>( x.size() );
@@ -303,7 +308,6 @@ Result run( double r_over_H, const st::Options& o )
         const DampedFit f = fit_damped_cosine( ts, ds, 2 * pfsph::pi<double> / out.analytic );
         out.period_fit = 2 * pfsph::pi<double> / f.omega;
         out.fit_decay = f.decay * out.analytic; // e-folds per analytic period
-        out.fit_rms = f.rms;
     }
     // decay of the deformation amplitude over the run (max |D| in the first and last period)
     double first = 0, last = 0;
@@ -338,7 +342,7 @@ int main( int argc, char** argv )
         force.c_str(), o.text( "--kernel", "cubic" ).c_str(), o.number( "--k", 0.0 ),
         o.number( "--support", 2.0 ), o.has( "--once" ) ? "once_per_step" : "per_iteration",
         o.number( "--eps", 0.05 ), o.number( "--oh", 0.01 ), ratio, o.number( "--shift", 0.0 ),
-        o.has( "--shift-v" ) ? " with velocity correction" : "", o.number( "--pair-safety", 0.4 ) );
+        o.has( "--shift-v" ) ? " with velocity correction" : "", pair_safety( o ) );
     std::printf( "# T_fit: damped cosine fitted to the deformation over the whole record (the "
                  "goal's measure); T_ke: KE peaks; T_shape: zero crossings of D\n" );
     std::printf(
