@@ -23,6 +23,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace
@@ -289,6 +290,135 @@ TYPED_TEST( ForceTest, InteractionMatchesBruteForce )
 {
     check_interaction_against_brute_force<TypeParam, pfsph::CosineForce>();
     check_interaction_against_brute_force<TypeParam, pfsph::AkinciForce>();
+}
+
+// The pair potential: Phi(H) = 0, -dPhi/dr = f (central differences) for both shapes; the
+// solver's interaction energy equals the brute-force sum of c_ij m_i m_j Phi(r_ij) over the
+// pairs of a random cloud of two fluids and a solid, and (double) its finite-difference
+// gradient with respect to one particle's position is minus the force the solver applies.
+template <class Case, class Force>
+void check_interaction_energy()
+{
+    using Scalar = typename Case::scalar_type;
+    using vec_type = typename Case::vec_type;
+    constexpr int Dim = Case::dim;
+    using Solver = SolverOf<Case, Force>;
+    {
+        const double H = 0.7, dr = 1e-6;
+        EXPECT_EQ( double( Force::potential( Scalar( H ), Scalar( H ) ) ), 0.0 );
+        for ( int k = 1; k < 200; ++k )
+        {
+            const double r = H * k / 200.0;
+            const double slope = ( Force::template potential<double>( r + dr, H ) -
+                                   Force::template potential<double>( r - dr, H ) ) /
+                                 ( 2 * dr );
+            EXPECT_NEAR( -slope, Force::template shape<double>( r, H ), 1e-7 )
+                << Force::name << " at q = " << r / H;
+        }
+    }
+    const double dx = 0.02;
+    std::mt19937 rng( 23 );
+    const auto lo = pfsph_test::constant_vec<Dim, Scalar>( 0.0 );
+    const auto hi = pfsph_test::constant_vec<Dim, Scalar>( Dim == 2 ? 0.3 : 0.16 );
+    const int n = Dim == 2 ? 300 : 600;
+    auto x = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n );
+    std::vector<int> phase( n );
+    for ( int i = 0; i < n; ++i )
+        phase[i] = i % 3 == 0 ? 1 : 0;
+    const std::vector<vec_type> v( n, vec_type::zero() );
+    const auto xs = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n / 4 );
+    const std::vector<int> solid_phase( xs.size(), 2 );
+    Solver solver( base_config<Dim, Scalar>( dx ), three_phases(),
+                   three_phase_coefficients<Dim>( dx ) );
+    auto energy_at = [&]( const std::vector<vec_type>& positions ) {
+        solver.set_particles( positions, v, phase, xs, solid_phase );
+        solver.update_neighbours();
+        return solver.interaction_energy();
+    };
+    const double energy = energy_at( x );
+    const auto& c = solver.coefficients();
+    const auto& phases = solver.phases();
+    const double H = double( solver.interaction_radius() );
+    const double v0 = double( solver.rest_volume() );
+    const auto sx = pfsph_test::host_copy( solver.solid().x );
+    const auto vb = pfsph_test::host_copy( solver.solid().volume );
+    const auto sph = pfsph_test::host_copy( solver.solid().phase );
+    auto pair = [&]( const vec_type& a, const vec_type& b, double cmm ) {
+        double r2 = 0;
+        for ( int k = 0; k < Dim; ++k )
+            r2 += ( double( a[k] ) - double( b[k] ) ) * ( double( a[k] ) - double( b[k] ) );
+        const double r = std::sqrt( r2 );
+        return r < H ? cmm * double( Force::potential( Scalar( r ), Scalar( H ) ) ) : 0.0;
+    };
+    double want = 0, scale = 0;
+    for ( int i = 0; i < n; ++i )
+    {
+        const double mi = phases[phase[i]].rest_density * v0;
+        for ( int j = i + 1; j < n; ++j )
+        {
+            const double e = pair(
+                x[i], x[j], c( phase[i], phase[j] ) * mi * phases[phase[j]].rest_density * v0 );
+            want += e;
+            scale += std::fabs( e );
+        }
+        for ( int b = 0; b < solver.solid().count; ++b )
+        {
+            // Akinci's boundary mass rho0_i V_b
+            const double e = pair( x[i], sx( b ),
+                                   c( phase[i], sph( b ) ) * mi * phases[phase[i]].rest_density *
+                                       double( vb( b ) ) );
+            want += e;
+            scale += std::fabs( e );
+        }
+    }
+    ASSERT_GT( scale, 0.0 ) << "degenerate test: no pairs";
+    EXPECT_NEAR( energy, want, tolerance<Scalar>( 1e-12, 1e-5 ) * scale ) << Force::name;
+    if constexpr ( std::is_same_v<Scalar, double> )
+    {
+        // the particle nearest the cloud's centre, found again after the cell sort by position
+        int p = 0;
+        double best = 1e300;
+        for ( int i = 0; i < n; ++i )
+        {
+            double r2 = 0;
+            for ( int k = 0; k < Dim; ++k )
+                r2 += ( x[i][k] - 0.5 * hi[k] ) * ( x[i][k] - 0.5 * hi[k] );
+            if ( r2 < best )
+                best = r2, p = i;
+        }
+        energy_at( x );
+        solver.compute_non_pressure();
+        const auto fx = pfsph_test::host_copy( solver.fluid().x );
+        const auto a = pfsph_test::host_copy( solver.interaction_acceleration() );
+        int sorted = -1;
+        for ( int i = 0; i < solver.fluid().count; ++i )
+            if ( pfsph::squared_norm( fx( i ) - x[p] ) == 0 )
+                sorted = i;
+        ASSERT_GE( sorted, 0 );
+        const double mp = phases[phase[p]].rest_density * v0;
+        const double delta = 1e-6 * dx;
+        for ( int k = 0; k < Dim; ++k )
+        {
+            auto moved = x;
+            moved[p][k] += delta;
+            const double up = energy_at( moved );
+            moved[p][k] -= 2 * delta;
+            const double down = energy_at( moved );
+            const double force = mp * a( sorted )[k];
+            EXPECT_NEAR( -( up - down ) / ( 2 * delta ), force, 1e-5 * std::fabs( force ) + 1e-9 )
+                << Force::name << ": component " << k;
+        }
+    }
+}
+
+TYPED_TEST( ForceTest, InteractionEnergyIsThePotentialOfTheForce )
+{
+    check_interaction_energy<TypeParam, pfsph::CosineForce>();
+    check_interaction_energy<TypeParam, pfsph::AkinciForce>();
+    SolverOf<TypeParam, pfsph::NoForce> none(
+        base_config<TypeParam::dim, typename TypeParam::scalar_type>( 0.02 ), three_phases(),
+        three_phase_coefficients<TypeParam::dim>( 0.02 ) );
+    EXPECT_EQ( none.interaction_energy(), 0.0 );
 }
 
 // f_ij = -f_ji: without solids the total interaction force sum_i m_i a_int_i of a random

@@ -32,6 +32,13 @@
 //!                         [--start stretch|velocity] (released stretched, or round with the
 //!                         mode-2 strain rate eps omega (x, -y))
 //!                         [--hexagonal] (relaxed from a hexagonal disc instead of the square)
+//!                         [--energy-every 5] (steps between cohesion-energy samples; 0: none)
+//! sigma_E / sigma, M / M_flow, T_osc / T_sigma: the mode as an oscillator in eps = D / 2. The
+//! stiffness comes from the cohesion energy's swing (PcisphSolver::interaction_energy; the
+//! pressure, a constraint on the density, does no work),
+//! the mass from the kinetic energy and dD/dt at the crossings; T_osc = 2 pi sqrt(M / K) against
+//! the theory's K = 3 pi sigma R, M = rho pi R^4 / 2 says whether a long period is a weak
+//! restoring energy (sigma_E < sigma) or extra inertia (M > M_flow).
 //! --shift D turns on particle shifting (PcisphConfig::particle_shifting) in both phases,
 //! --shift-v its velocity correction.
 //! --k sets the interaction radius factor (0: the default (80/30)^(1/2)).
@@ -156,6 +163,15 @@ struct Result
     //! kinetic energy outside the mode at the extremes of D (where the mode's is near zero),
     //! over the mode's at the crossings: the part of KE/KE_mode - 1 that does not follow the mode
     double rest_at_extremes = 0;
+    //! the mode as an oscillator in eps = D / 2: stiffness K = 2 dU / eps^2 from the cohesion
+    //! energy's swing between the crossings and the extremes of D, over the theory's
+    //! 3 pi sigma R (surface energy 1.5 pi sigma R eps^2); mass M = 2 KE / eps_dot^2 at the
+    //! crossings over the potential flow's rho pi R^4 / 2. T = 2 pi sqrt(M / K).
+    double sigma_energy = 0, mass_ratio = 0;
+    //! the relaxed drop's cohesion energy (mean over its last capillary time): over several
+    //! radii U = u_bulk N + sigma_U 2 pi R gives the static energy-route tension
+    double relaxed_energy = 0;
+    int energy_samples = 0;
     int particles = 0, ke_peaks = 0, crossings = 0;
     long long steps = 0;
     double wall = 0;
@@ -216,6 +232,10 @@ Result run( double r_over_H, const st::Options& o )
         out.particles = static_cast<int>( x.size() );
     }
     double own_sum = 0, own_weight = 0;
+    const double mass = rho * double( relax.rest_volume() );
+    const int energy_every = static_cast<int>( o.number( "--energy-every", 5 ) );
+    double relaxed_sum = 0;
+    int relaxed_count = 0;
     while ( relax.time() < 3.0 * tc )
     {
         ++out.steps;
@@ -234,9 +254,15 @@ Result run( double r_over_H, const st::Options& o )
             const auto mp = st::mechanical_pressure( relax, sn, m.centre, 0.5 * R, c_aa, rho );
             own_sum += report.dt * ( mp[0] + mp[1] );
             own_weight += report.dt;
+            if ( energy_every > 0 && out.steps % energy_every == 0 )
+            {
+                relaxed_sum += relax.interaction_energy();
+                ++relaxed_count;
+            }
         }
     }
     out.sigma_own = own_weight > 0 ? own_sum / own_weight * R : 0.0;
+    out.relaxed_energy = relaxed_count > 0 ? relaxed_sum / relaxed_count : 0.0;
     // 2. stretch (area-preserving) and release at rest, or (--start velocity) give the circle
     // the mode-2 strain rate eps omega (x, -y) (divergence-free; no initial lattice strain)
     auto s = st::snapshot( relax );
@@ -262,6 +288,7 @@ Result run( double r_over_H, const st::Options& o )
     out.analytic = 2 * pfsph::pi<double> / omega;
     const double t_end = o.number( "--periods", 3.0 ) * out.analytic;
     std::vector<double> t, ke, def, ke_mode;
+    std::vector<double> t_energy, u_energy;
     while ( solver.time() < t_end )
     {
         ++out.steps;
@@ -294,12 +321,18 @@ Result run( double r_over_H, const st::Options& o )
             relative += 0.5 * ( vx * vx + vy * vy );
         }
         ke_mode.push_back( r2 > 0 ? 0.5 * ( proj_a * proj_a + proj_b * proj_b ) / r2 : 0.0 );
+        if ( energy_every > 0 && out.steps % energy_every == 0 )
+        {
+            t_energy.push_back( solver.time() );
+            u_energy.push_back( solver.interaction_energy() );
+        }
         t.push_back( solver.time() );
         ke.push_back( relative );
         def.push_back( ( ixx - iyy ) / ( ixx + iyy ) );
         if ( o.has( "--trace" ) && out.steps % 50 == 0 )
-            std::printf( "  trace t/T_sigma %.4f D %.5f KE %.4g KE_mode %.4g\n",
-                         solver.time() / out.analytic, def.back(), ke.back(), ke_mode.back() );
+            std::printf( "  trace t/T_sigma %.4f D %.5f KE %.6g KE_mode %.6g U %.8g\n",
+                         solver.time() / out.analytic, def.back(), mass * ke.back(),
+                         mass * ke_mode.back(), solver.interaction_energy() );
     }
     out.wall = clock.seconds();
     // KE maxima (parabolic refinement), skipping the first quarter period
@@ -359,6 +392,57 @@ Result run( double r_over_H, const st::Options& o )
         }
         out.rest_at_extremes = extremes > 0 && mode > 0 ? rest / extremes / mode : 0.0;
     }
+    if ( t_energy.size() > 2 && cross.size() >= 2 )
+    {
+        // U at the sample nearest a time; eps and eps_dot from D (eps = D / 2)
+        auto u_at = [&]( double time ) {
+            const auto it = std::lower_bound( t_energy.begin(), t_energy.end(), time );
+            std::size_t i = static_cast<std::size_t>( it - t_energy.begin() );
+            if ( i >= t_energy.size() )
+                i = t_energy.size() - 1;
+            if ( i > 0 && time - t_energy[i - 1] < t_energy[i] - time )
+                --i;
+            return u_energy[i];
+        };
+        double stiffness = 0, inertia = 0;
+        int ks = 0, ms = 0;
+        for ( std::size_t c = 0; c + 1 < cross.size(); ++c )
+        {
+            std::size_t best = 0;
+            double most = -1;
+            for ( std::size_t i = 0; i < t.size(); ++i )
+                if ( t[i] > cross[c] && t[i] < cross[c + 1] && std::fabs( def[i] ) > most )
+                    most = std::fabs( def[i] ), best = i;
+            if ( most <= 0 )
+                continue;
+            // the extreme's U against the mean of the two crossings around it (a linear drift of
+            // the packing's energy cancels)
+            const double du = u_at( t[best] ) - 0.5 * ( u_at( cross[c] ) + u_at( cross[c + 1] ) );
+            const double e = 0.5 * most;
+            stiffness += 2 * du / ( e * e );
+            ++ks;
+        }
+        for ( const double tc_ : cross )
+        {
+            const auto it = std::lower_bound( t.begin(), t.end(), tc_ );
+            const std::size_t i = static_cast<std::size_t>( it - t.begin() );
+            if ( i < 1 || i + 1 >= t.size() )
+                continue;
+            const double rate = 0.5 * ( def[i + 1] - def[i - 1] ) / ( t[i + 1] - t[i - 1] );
+            if ( rate != 0 )
+            {
+                inertia += 2 * mass * ke[i] / ( rate * rate );
+                ++ms;
+            }
+        }
+        if ( ks > 0 && ms > 0 )
+        {
+            // per unit length in 2D: rho is per area, sigma per length
+            out.sigma_energy = stiffness / ks / ( 3 * pfsph::pi<double> * R );
+            out.mass_ratio = inertia / ms / ( rho * pfsph::pi<double> * R * R * R * R / 2 );
+        }
+        out.energy_samples = static_cast<int>( t_energy.size() );
+    }
     out.ke_peaks = static_cast<int>( peaks.size() );
     out.crossings = static_cast<int>( cross.size() );
     if ( peaks.size() >= 2 )
@@ -417,8 +501,9 @@ int main( int argc, char** argv )
         "#  R/H   R/dx      N  T_fit/T_sigma  T_fit/T_eff  err[%%]  decay/T  sigma_own/sigma  "
         "T_fit/T_own  KE/KE_mode  rest_ext/mode  sqrt(M_eff/M)  T_fit/T_sigma/sqrt(M_eff/M)  "
         "T_ke/T_sigma  T_shape/T_sigma  KE_peaks  D_last/D_first  steps  "
-        "wall[s]\n" );
+        "wall[s]  sigma_E/sigma  M/M_flow  T_osc/T_sigma\n" );
     int met = 0, total = 0;
+    std::vector<double> fit_x, fit_y; // 2 pi R / N and U / N of the relaxed drops
     for ( double rH : radii )
     {
         const bool wendland = o.text( "--kernel", "cubic" ) == "wendland";
@@ -433,19 +518,51 @@ int main( int argc, char** argv )
         // the kinetic energy outside the mode that rises and falls with it is extra inertia:
         // M_eff / M = 1 + (KE / KE_mode - 1 at the crossings) - (the same at the extremes)
         const double inertia = std::sqrt( std::max( 1e-12, r.ke_over_mode - r.rest_at_extremes ) );
-        std::printf( "%6.2f %6.1f %6d %14.4f %12.4f %7.2f %8.3f %16.4f %12.4f %11.4f %14.4f %14.4f "
-                     "%27.4f %13.4f "
-                     "%16.4f %9d %15.3f %6lld %8.1f %s\n",
-                     rH, r.R / 1e-4, r.particles, r.period_fit / r.analytic, r.period_fit / t_eff,
-                     err, r.fit_decay, own, r.period_fit / r.analytic * std::sqrt( own ),
-                     r.ke_over_mode, r.rest_at_extremes, inertia,
-                     r.period_fit / r.analytic / inertia, r.period_ke / r.analytic,
-                     r.period_shape / r.analytic, r.ke_peaks, r.amplitude_decay, r.steps, r.wall,
-                     r.blown_up ? "BLOWN UP" : "" );
+        std::printf(
+            "%6.2f %6.1f %6d %14.4f %12.4f %7.2f %8.3f %16.4f %12.4f %11.4f %14.4f %14.4f "
+            "%27.4f %13.4f "
+            "%16.4f %9d %15.3f %6lld %8.1f %14.4f %9.4f %14.4f %s\n",
+            rH, r.R / 1e-4, r.particles, r.period_fit / r.analytic, r.period_fit / t_eff, err,
+            r.fit_decay, own, r.period_fit / r.analytic * std::sqrt( own ), r.ke_over_mode,
+            r.rest_at_extremes, inertia, r.period_fit / r.analytic / inertia,
+            r.period_ke / r.analytic, r.period_shape / r.analytic, r.ke_peaks, r.amplitude_decay,
+            r.steps, r.wall, r.sigma_energy / design_sigma, r.mass_ratio,
+            r.sigma_energy > 0 ? std::sqrt( r.mass_ratio / ( r.sigma_energy / design_sigma ) )
+                               : 0.0,
+            r.blown_up ? "BLOWN UP" : "" );
         std::fflush( stdout );
+        if ( r.relaxed_energy != 0 && !r.blown_up )
+        {
+            fit_x.push_back( 2 * pfsph::pi<double> * r.R / r.particles );
+            fit_y.push_back( r.relaxed_energy / r.particles );
+        }
         ++total;
         met += ( !r.blown_up && std::fabs( err ) < 3.0 ) ? 1 : 0;
     }
     std::printf( "# goal |T_fit / T(sigma_eff) - 1| < 3 %%: met for %d of %d radii\n", met, total );
+    if ( fit_x.size() >= 2 )
+    {
+        // least squares U / N = u_bulk + sigma_U (2 pi R / N) over the relaxed drops
+        const double k = double( fit_x.size() );
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        for ( std::size_t i = 0; i < fit_x.size(); ++i )
+        {
+            sx += fit_x[i];
+            sy += fit_y[i];
+            sxx += fit_x[i] * fit_x[i];
+            sxy += fit_x[i] * fit_y[i];
+        }
+        const double slope = ( k * sxy - sx * sy ) / ( k * sxx - sx * sx );
+        std::printf( "# relaxed drops, U / N = u_bulk + sigma_U 2 pi R / N over %d radii: "
+                     "sigma_U / sigma = %.4f, u_bulk = %.6g J/m per particle\n",
+                     static_cast<int>( fit_x.size() ), slope / design_sigma,
+                     ( sy - slope * sx ) / k );
+        // per drop: sigma_U from this drop against the line's u_bulk, and the residual
+        const double bulk = ( sy - slope * sx ) / k;
+        for ( std::size_t i = 0; i < fit_x.size(); ++i )
+            std::printf( "#   2 pi R / N = %.4e: U / N = %.8g, (U / N - u_bulk) / (2 pi R / N) / "
+                         "sigma = %.4f\n",
+                         fit_x[i], fit_y[i], ( fit_y[i] - bulk ) / fit_x[i] / design_sigma );
+    }
     return 0;
 }

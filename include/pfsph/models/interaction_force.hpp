@@ -5,6 +5,9 @@
 //! so f > 0 pushes i away from j (repulsion) and f < 0 pulls it towards j (cohesion);
 //! f_ji = -f_ij holds by construction because the library's pair loop applies the shape.
 //! Every shape is dimensionless with f(0) = 1 and vanishes at the enlarged radius H = k h.
+//! Each also gives its potential Phi(r) = int_r^H f(s) ds (a length), so that the pair energy
+//! c_ij m_i m_j Phi(r_ij) has the force as its negative gradient (PcisphSolver::
+//! interaction_energy sums it).
 //! A force model holds physics only; the solver owns the loop.
 
 #include <pfsph/core/compat.hpp>
@@ -19,6 +22,11 @@ struct NoForce
     static constexpr const char* name = "none";
     template <class Scalar>
     KOKKOS_INLINE_FUNCTION static Scalar shape( Scalar, Scalar )
+    {
+        return Scalar( 0 );
+    }
+    template <class Scalar>
+    KOKKOS_INLINE_FUNCTION static Scalar potential( Scalar, Scalar )
     {
         return Scalar( 0 );
     }
@@ -38,6 +46,16 @@ struct CosineForce
         if ( !( r < H ) )
             return Scalar( 0 );
         return kmath::cos( Scalar( 1.5 ) * pi<Scalar> * r / H );
+    }
+    //! Phi(r) = -(2 H / (3 pi)) (1 + sin(3 pi r / (2 H))) for r < H
+    template <class Scalar>
+    KOKKOS_INLINE_FUNCTION static Scalar potential( Scalar r, Scalar H )
+    {
+        if ( !( r < H ) )
+            return Scalar( 0 );
+        return -Scalar( 2 ) * H /
+               (Scalar( 3 ) * pi<Scalar>)*( Scalar( 1 ) +
+                                            kmath::sin( Scalar( 1.5 ) * pi<Scalar> * r / H ) );
     }
 };
 
@@ -62,6 +80,33 @@ struct AkinciForce
         const Scalar c = s * s * s * q * q * q;
         const Scalar spline = q > Scalar( 0.5 ) ? c : Scalar( 2 ) * c - Scalar( 1 ) / Scalar( 64 );
         return Scalar( -64 ) * spline;
+    }
+    //! Phi(r) = H int_q^1 f, with P(q) = int_0^q s^3 (1 - s)^3 ds = q^4/4 - 3q^5/5 + q^6/2 - q^7/7:
+    //! -64 H (P(1) - P(q)) for q > 1/2, and H ((1/2 - q) - 128 (P(1/2) - P(q)) - 64 (P(1) -
+    //! P(1/2))) below.
+    template <class Scalar>
+    KOKKOS_INLINE_FUNCTION static Scalar potential( Scalar r, Scalar H )
+    {
+        if ( !( r < H ) )
+            return Scalar( 0 );
+        const Scalar q = r / H;
+        const Scalar half = Scalar( 0.5 );
+        const Scalar p1 = Scalar( 1 ) / Scalar( 140 );
+        const Scalar p_half = primitive( half );
+        if ( q > half )
+            return Scalar( -64 ) * H * ( p1 - primitive( q ) );
+        return H * ( ( half - q ) - Scalar( 128 ) * ( p_half - primitive( q ) ) -
+                     Scalar( 64 ) * ( p1 - p_half ) );
+    }
+
+  private:
+    template <class Scalar>
+    KOKKOS_INLINE_FUNCTION static Scalar primitive( Scalar q )
+    {
+        const Scalar q4 = q * q * q * q;
+        return q4 * ( Scalar( 1 ) / Scalar( 4 ) +
+                      q * ( Scalar( -3 ) / Scalar( 5 ) +
+                            q * ( Scalar( 1 ) / Scalar( 2 ) - q / Scalar( 7 ) ) ) );
     }
 };
 

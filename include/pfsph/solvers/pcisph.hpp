@@ -1029,6 +1029,41 @@ class PcisphSolver
         return { near, all };
     }
 
+    //! Potential energy of the interaction forces, U = sum over fluid pairs i < j of
+    //! c_ij m_i m_j Phi(r_ij) plus sum over fluid-solid pairs of c_ib m_i m_b Phi(r_ib), with
+    //! Phi = Force::potential (the force is -grad U). Pairs are those of the last neighbour
+    //! build, at the current positions (Phi and f vanish at k h, so a pair that entered the
+    //! radius since then is missed only to second order). With kinetic energy, this is the
+    //! mechanical energy that the pair forces exchange: the PCISPH pressure, a constraint on
+    //! the density, does no work on motions that keep it. Zero without interaction forces.
+    double interaction_energy() const
+    {
+        double energy = 0;
+        if ( !Force::enabled || _fluid.count == 0 )
+            return energy;
+        const Context c = context();
+        const Scalar H = _H;
+        Kokkos::parallel_reduce(
+            "pfsph::PcisphSolver::interaction_energy", fluid_range(),
+            KOKKOS_LAMBDA( const int i, double& sum ) PFSPH_INLINE_CALLS {
+                const int pi = c.phase( i );
+                const vec_type xi = c.x( i );
+                double fluid = 0, solid = 0;
+                // c_ij m_j Phi: fluid pairs are met from both ends (half each), solid pairs once
+                c.fluid_rows.for_all( i, [&]( const int j ) {
+                    fluid += double( c.fluid_coupling( pi, c.phase( j ) ) *
+                                     Force::potential( norm( xi - c.x( j ) ), H ) );
+                } );
+                c.solid_rows.for_all( i, [&]( const int b ) {
+                    solid += double( c.solid_coupling( pi, c.phase_b( b ) ) * c.vb( b ) *
+                                     Force::potential( norm( xi - c.xb( b ) ), H ) );
+                } );
+                sum += double( c.rest_density( pi ) * c.v0 ) * ( 0.5 * fluid + solid );
+            },
+            energy );
+        return energy;
+    }
+
     //! The launch range over the fluid particles.
     Kokkos::RangePolicy<execution_space> fluid_range() const
     {
