@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -212,6 +213,35 @@ double relative_net( const Solver& solver, const View& a )
     return std::sqrt( net[0] * net[0] + net[1] * net[1] + net[2] * net[2] ) / total;
 }
 
+//! A random cloud in [0, extent]^Dim of n fluid particles (every third of the light fluid,
+//! phase 1, the rest water) at rest, and n / 4 solid particles (phase 2) in the same box.
+template <int Dim, class Scalar>
+struct ThreePhaseCloud
+{
+    std::vector<pfsph::Vec<Dim, Scalar>> x;
+    std::vector<int> phase;
+    std::vector<pfsph::Vec<Dim, Scalar>> v;
+    std::vector<pfsph::Vec<Dim, Scalar>> xs;
+    std::vector<int> solid_phase;
+};
+
+template <int Dim, class Scalar>
+ThreePhaseCloud<Dim, Scalar> three_phase_cloud( unsigned seed, double extent, int n )
+{
+    std::mt19937 rng( seed );
+    const auto lo = pfsph_test::constant_vec<Dim, Scalar>( 0.0 );
+    const auto hi = pfsph_test::constant_vec<Dim, Scalar>( extent );
+    ThreePhaseCloud<Dim, Scalar> c;
+    c.x = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n );
+    c.phase.resize( n );
+    for ( int i = 0; i < n; ++i )
+        c.phase[i] = i % 3 == 0 ? 1 : 0;
+    c.v.assign( n, pfsph::Vec<Dim, Scalar>::zero() );
+    c.xs = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n / 4 );
+    c.solid_phase.assign( c.xs.size(), 2 );
+    return c;
+}
+
 // The solver's interaction acceleration equals the brute-force sum of Eq. (3),
 // a_i = sum_j c_ij m_j f(r_ij) x_ij / r_ij over fluid and solid neighbours within k h
 // (m_j = rho0_j V0 for fluid, rho0_i V_b for solid: Akinci's boundary mass), per particle.
@@ -223,17 +253,13 @@ void check_interaction_against_brute_force()
     constexpr int Dim = Case::dim;
     using Solver = SolverOf<Case, Force>;
     const double dx = 0.02;
-    std::mt19937 rng( 21 );
-    const auto lo = pfsph_test::constant_vec<Dim, Scalar>( 0.0 );
-    const auto hi = pfsph_test::constant_vec<Dim, Scalar>( Dim == 2 ? 0.4 : 0.2 );
-    const int n = Dim == 2 ? 400 : 1000;
-    const auto x = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n );
-    std::vector<int> phase( n );
-    for ( int i = 0; i < n; ++i )
-        phase[i] = i % 3 == 0 ? 1 : 0;
-    const std::vector<vec_type> v( n, vec_type::zero() );
-    const auto xs = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n / 4 );
-    const std::vector<int> solid_phase( xs.size(), 2 );
+    const auto cloud =
+        three_phase_cloud<Dim, Scalar>( 21, Dim == 2 ? 0.4 : 0.2, Dim == 2 ? 400 : 1000 );
+    const auto& x = cloud.x;
+    const auto& phase = cloud.phase;
+    const auto& v = cloud.v;
+    const auto& xs = cloud.xs;
+    const auto& solid_phase = cloud.solid_phase;
     Solver solver( base_config<Dim, Scalar>( dx ), three_phases(),
                    three_phase_coefficients<Dim>( dx ) );
     solver.set_particles( x, v, phase, xs, solid_phase );
@@ -317,17 +343,14 @@ void check_interaction_energy()
         }
     }
     const double dx = 0.02;
-    std::mt19937 rng( 23 );
-    const auto lo = pfsph_test::constant_vec<Dim, Scalar>( 0.0 );
-    const auto hi = pfsph_test::constant_vec<Dim, Scalar>( Dim == 2 ? 0.3 : 0.16 );
+    const double extent = Dim == 2 ? 0.3 : 0.16;
     const int n = Dim == 2 ? 300 : 600;
-    auto x = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n );
-    std::vector<int> phase( n );
-    for ( int i = 0; i < n; ++i )
-        phase[i] = i % 3 == 0 ? 1 : 0;
-    const std::vector<vec_type> v( n, vec_type::zero() );
-    const auto xs = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, n / 4 );
-    const std::vector<int> solid_phase( xs.size(), 2 );
+    const auto cloud = three_phase_cloud<Dim, Scalar>( 23, extent, n );
+    const auto& x = cloud.x;
+    const auto& phase = cloud.phase;
+    const auto& v = cloud.v;
+    const auto& xs = cloud.xs;
+    const auto& solid_phase = cloud.solid_phase;
     Solver solver( base_config<Dim, Scalar>( dx ), three_phases(),
                    three_phase_coefficients<Dim>( dx ) );
     auto energy_at = [&]( const std::vector<vec_type>& positions ) {
@@ -335,6 +358,9 @@ void check_interaction_energy()
         solver.update_neighbours();
         return solver.interaction_energy();
     };
+    // before any neighbour build (the energy bins the particles itself) and after one
+    solver.set_particles( x, v, phase, xs, solid_phase );
+    const double unsorted = solver.interaction_energy();
     const double energy = energy_at( x );
     const auto& c = solver.coefficients();
     const auto& phases = solver.phases();
@@ -373,6 +399,7 @@ void check_interaction_energy()
     }
     ASSERT_GT( scale, 0.0 ) << "degenerate test: no pairs";
     EXPECT_NEAR( energy, want, tolerance<Scalar>( 1e-12, 1e-5 ) * scale ) << Force::name;
+    EXPECT_NEAR( unsorted, want, tolerance<Scalar>( 1e-12, 1e-5 ) * scale ) << Force::name;
     if constexpr ( std::is_same_v<Scalar, double> )
     {
         // the particle nearest the cloud's centre, found again after the cell sort by position
@@ -382,7 +409,7 @@ void check_interaction_energy()
         {
             double r2 = 0;
             for ( int k = 0; k < Dim; ++k )
-                r2 += ( x[i][k] - 0.5 * hi[k] ) * ( x[i][k] - 0.5 * hi[k] );
+                r2 += ( x[i][k] - 0.5 * extent ) * ( x[i][k] - 0.5 * extent );
             if ( r2 < best )
                 best = r2, p = i;
         }
@@ -396,7 +423,7 @@ void check_interaction_energy()
                 sorted = i;
         ASSERT_GE( sorted, 0 );
         const double mp = phases[phase[p]].rest_density * v0;
-        const double delta = 1e-6 * dx;
+        const double delta = 1e-4 * dx;
         for ( int k = 0; k < Dim; ++k )
         {
             auto moved = x;

@@ -652,6 +652,18 @@ TEST_P( DiagnosticsTest, ColumnsMatchValues )
     EXPECT_EQ( row.first_non_finite( dim, { "water", "oil" } ), "" );
     row.kinetic_energy = std::nan( "" );
     EXPECT_EQ( row.first_non_finite( dim, { "water", "oil" } ), "kinetic_energy" );
+
+    // with interaction forces: their potential energy, the last column
+    const auto with_energy = diagnostics_columns( dim, { "water", "oil" }, {}, {}, false, true );
+    ASSERT_EQ( with_energy.size(), columns.size() + 1 );
+    EXPECT_EQ( with_energy.back(), "interaction_energy" );
+    row.kinetic_energy = 0.0;
+    row.interaction_energy = -3.5;
+    const auto energy_values = diagnostics_values( dim, row, false, true );
+    ASSERT_EQ( energy_values.size(), with_energy.size() );
+    EXPECT_EQ( energy_values.back(), -3.5 );
+    row.interaction_energy = std::nan( "" );
+    EXPECT_EQ( row.first_non_finite( dim, { "water", "oil" } ), "interaction_energy" );
 }
 
 // ---- run directories -----------------------------------------------------------------------

@@ -488,6 +488,28 @@ TEST( Runner, TwoFluidsGetAContactLengthColumn )
     }
 }
 
+// `output.interaction_energy` in a scene with interaction forces (scenes/sessile_drop_2d.json:
+// cohesion and adhesion from targets) adds an interaction_energy column, last: their potential
+// energy, finite and negative (the cohesive binding of a drop on a wetted plate) at every output;
+// without the key there is no such column (the tiny tank's exact header is checked above).
+TEST( Runner, InteractionForcesGetAnEnergyColumn )
+{
+    json scene = json::parse( read_text( PFSPH_SOURCE_DIR "/scenes/sessile_drop_2d.json" ) );
+    scene["output"]["png"] = false;
+    scene["output"]["vtk"] = false;
+    scene["output"]["interval"] = 0.0005;
+    scene["output"]["interaction_energy"] = true;
+    const QuietRun ran = run_quietly( "interaction_energy", scene, 0.002 );
+    ASSERT_FALSE( ran.rows.empty() );
+    EXPECT_EQ( ran.header.substr( ran.header.rfind( ',' ) + 1 ), "interaction_energy" )
+        << ran.header;
+    for ( const auto& row : ran.rows )
+    {
+        EXPECT_TRUE( std::isfinite( row.back() ) ) << "t = " << row[0];
+        EXPECT_LT( row.back(), 0.0 ) << "t = " << row[0];
+    }
+}
+
 // ---- tracked bodies: bubble shape metrics --------------------------------------------------
 
 //! Lattice points (spacing dx, cell centres) of the ellipsoid with semi-axes `axes` (dim of

@@ -608,6 +608,16 @@ TEST_P( SceneTest, SolverWallPressure )
     expect_error( scene, "solver.local_gradient_normalisation", "expected true or false" );
 }
 
+TEST_P( SceneTest, OutputInteractionEnergy )
+{
+    json scene = base_scene( dim() );
+    EXPECT_FALSE( pfsph::parse_scene( scene, source ).output.interaction_energy );
+    scene["output"] = { { "interaction_energy", true } };
+    EXPECT_TRUE( pfsph::parse_scene( scene, source ).output.interaction_energy );
+    scene["output"] = { { "interaction_energy", 1 } };
+    expect_error( scene, "output.interaction_energy", "expected true or false" );
+}
+
 TEST_P( SceneTest, SolverGradientCache )
 {
     json scene = base_scene( dim() );

@@ -356,6 +356,15 @@ Result run( double r_over_H, const st::Options& o )
         if ( ( def[i - 1] > 0 ) != ( def[i] > 0 ) )
             cross.push_back( t[i - 1] +
                              ( t[i] - t[i - 1] ) * def[i - 1] / ( def[i - 1] - def[i] ) );
+    // the sample of largest |D| between consecutive crossings (t.size() when there is none)
+    std::vector<std::size_t> extreme( cross.empty() ? 0 : cross.size() - 1, t.size() );
+    for ( std::size_t c = 0; c + 1 < cross.size(); ++c )
+    {
+        double most = -1;
+        for ( std::size_t i = 0; i < t.size(); ++i )
+            if ( t[i] > cross[c] && t[i] < cross[c + 1] && std::fabs( def[i] ) > most )
+                most = std::fabs( def[i] ), extreme[c] = i;
+    }
     {
         // KE / KE_mode at the sample nearest each zero crossing (where the mode's KE peaks)
         double sum = 0, mode = 0; // mode: the mean KE_mode at the crossings
@@ -374,22 +383,14 @@ Result run( double r_over_H, const st::Options& o )
             }
         }
         out.ke_over_mode = used > 0 ? sum / used : 0.0;
-        // the largest |D| between consecutive crossings
         double rest = 0;
         int extremes = 0;
-        for ( std::size_t c = 0; c + 1 < cross.size(); ++c )
-        {
-            std::size_t best = 0;
-            double most = -1;
-            for ( std::size_t i = 0; i < t.size(); ++i )
-                if ( t[i] > cross[c] && t[i] < cross[c + 1] && std::fabs( def[i] ) > most )
-                    most = std::fabs( def[i] ), best = i;
-            if ( most >= 0 )
+        for ( const std::size_t best : extreme )
+            if ( best < t.size() )
             {
                 rest += ke[best] - ke_mode[best];
                 ++extremes;
             }
-        }
         out.rest_at_extremes = extremes > 0 && mode > 0 ? rest / extremes / mode : 0.0;
     }
     if ( t_energy.size() > 2 && cross.size() >= 2 )
@@ -406,15 +407,12 @@ Result run( double r_over_H, const st::Options& o )
         };
         double stiffness = 0, inertia = 0;
         int ks = 0, ms = 0;
-        for ( std::size_t c = 0; c + 1 < cross.size(); ++c )
+        for ( std::size_t c = 0; c < extreme.size(); ++c )
         {
-            std::size_t best = 0;
-            double most = -1;
-            for ( std::size_t i = 0; i < t.size(); ++i )
-                if ( t[i] > cross[c] && t[i] < cross[c + 1] && std::fabs( def[i] ) > most )
-                    most = std::fabs( def[i] ), best = i;
-            if ( most <= 0 )
+            const std::size_t best = extreme[c];
+            if ( best >= t.size() || def[best] == 0 )
                 continue;
+            const double most = std::fabs( def[best] );
             // the extreme's U against the mean of the two crossings around it (a linear drift of
             // the packing's energy cancels)
             const double du = u_at( t[best] ) - 0.5 * ( u_at( cross[c] ) + u_at( cross[c + 1] ) );

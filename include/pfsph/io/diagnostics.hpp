@@ -36,7 +36,11 @@
 //!   `film_S_gas_volume` (N V0 - a N_s V0; N includes particles an emitter added since the
 //!   last relabelling) (models/bubbles_in_air.hpp);
 //! - with emitters: `emitted` (particles added so far) and `not_emitted` (left out because the
-//!   fluid capacity was full).
+//!   fluid capacity was full);
+//! - with the scene's `output.interaction_energy`: `interaction_energy`, the interaction
+//!   forces' potential energy (J; J/m in 2D; PcisphSolver::interaction_energy), so that
+//!   kinetic_energy + interaction_energy (+ the gravity potential) is the run's mechanical
+//!   energy budget.
 
 #include "pfsph/io/shape_metrics.hpp"
 
@@ -311,6 +315,7 @@ struct DiagnosticsRow
     std::vector<FilmColumns> films;         //!< of the bubbles in air named in the columns
     long long emitted = 0;                  //!< particles added by emitters so far
     long long not_emitted = 0;              //!< emitters' particles left out (capacity full)
+    double interaction_energy = 0.0;        //!< pair forces' potential energy (if asked for)
 
     //! Name of the first non-finite value ("kinetic_energy", "water_com_x", ...), or "".
     std::string first_non_finite( int dim, const std::vector<std::string>& phase_names ) const
@@ -319,6 +324,8 @@ struct DiagnosticsRow
             return "time";
         if ( !std::isfinite( kinetic_energy ) )
             return "kinetic_energy";
+        if ( !std::isfinite( interaction_energy ) )
+            return "interaction_energy";
         if ( !std::isfinite( max_density_error ) )
             return "max_density_error";
         if ( !std::isfinite( density_error ) )
@@ -352,7 +359,8 @@ inline const char* axis_name( int d )
 inline std::vector<std::string>
 diagnostics_columns( int dim, const std::vector<std::string>& phase_names,
                      const std::vector<std::string>& tracked_names = {},
-                     const std::vector<std::string>& film_names = {}, bool emitters = false )
+                     const std::vector<std::string>& film_names = {}, bool emitters = false,
+                     bool interaction_energy = false )
 {
     std::vector<std::string> columns = {
         "time",          "step",   "dt", "kinetic_energy", "max_density_error", "pcisph_iterations",
@@ -394,12 +402,16 @@ diagnostics_columns( int dim, const std::vector<std::string>& phase_names,
         columns.push_back( "emitted" );
         columns.push_back( "not_emitted" );
     }
+    if ( interaction_energy )
+        columns.push_back( "interaction_energy" );
     return columns;
 }
 
-//! The values of `row` in the order of `diagnostics_columns( dim, ... )` (`emitters` as there).
+//! The values of `row` in the order of `diagnostics_columns( dim, ... )` (`emitters` and
+//! `interaction_energy` as there).
 inline std::vector<double> diagnostics_values( int dim, const DiagnosticsRow& row,
-                                               bool emitters = false )
+                                               bool emitters = false,
+                                               bool interaction_energy = false )
 {
     std::vector<double> values = { row.time,
                                    static_cast<double>( row.step ),
@@ -441,6 +453,8 @@ inline std::vector<double> diagnostics_values( int dim, const DiagnosticsRow& ro
         values.push_back( static_cast<double>( row.emitted ) );
         values.push_back( static_cast<double>( row.not_emitted ) );
     }
+    if ( interaction_energy )
+        values.push_back( row.interaction_energy );
     return values;
 }
 

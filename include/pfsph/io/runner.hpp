@@ -398,7 +398,8 @@ class SceneRun
         if ( _spec.output.csv )
             _csv.emplace( dir / "diagnostics.csv",
                           diagnostics_columns( Dim, _fluid_names, _tracked_names, _film_names,
-                                               !_emitters.empty() ) );
+                                               !_emitters.empty(),
+                                               _spec.output.interaction_energy ) );
 
         ProgressDisplay progress( _out, mode );
         const double end = _spec.time.end;
@@ -704,6 +705,8 @@ class SceneRun
         }
         row.emitted = _emitted;
         row.not_emitted = _not_emitted;
+        if ( _spec.output.interaction_energy )
+            row.interaction_energy = _solver.interaction_energy();
         if ( _film )
             for ( const FilmBubbleState& b : _film->state() )
                 row.films.push_back( FilmColumns{ b.fraction,
@@ -722,7 +725,8 @@ class SceneRun
         if ( _spec.output.png )
             write_image( dir, s );
         if ( _csv )
-            _csv->write_row( diagnostics_values( Dim, row, !_emitters.empty() ) );
+            _csv->write_row( diagnostics_values( Dim, row, !_emitters.empty(),
+                                                 _spec.output.interaction_energy ) );
         ++_frames;
         _last_frame_time = time;
         return "";

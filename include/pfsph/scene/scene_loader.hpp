@@ -540,14 +540,16 @@ inline void read_output( SceneSpec& spec, const ObjectReader& root )
     output.png = spec.dim == 2;
     if ( !root.has( "output" ) )
         return;
-    ObjectReader reader( root.get( "output", "an object" ), "output", root.source(),
-                         { "directory", "interval", "vtk", "png", "csv", "image_width" } );
+    ObjectReader reader(
+        root.get( "output", "an object" ), "output", root.source(),
+        { "directory", "interval", "vtk", "png", "csv", "image_width", "interaction_energy" } );
     output.directory = reader.string( "directory", output.directory );
     output.interval = reader.number( "interval", positive(), output.interval );
     output.vtk = reader.boolean( "vtk", output.vtk );
     output.png = reader.boolean( "png", output.png );
     output.csv = reader.boolean( "csv", output.csv );
     output.image_width = reader.integer( "image_width", 16, 16384, output.image_width );
+    output.interaction_energy = reader.boolean( "interaction_energy", output.interaction_energy );
 }
 
 //! Reads a phase name at `value` (field `path`) that must name a fluid phase.

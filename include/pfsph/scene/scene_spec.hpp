@@ -236,6 +236,9 @@ struct OutputSpec
     bool png = true;       //!< PNG images (default true in 2D, false in 3D: a side view)
     bool csv = true;       //!< diagnostics CSV
     int image_width = 800; //!< PNG width in pixels, in [16, 16384]
+    //! an `interaction_energy` column in the CSV: the pair forces' potential energy (0 without
+    //! them); off by default (a binning and a pass over the neighbours per output row)
+    bool interaction_energy = false;
 };
 
 //! A whole scene. Produced and fully validated by `parse_scene` / `load_scene`.

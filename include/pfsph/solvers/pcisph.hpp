@@ -1031,33 +1031,56 @@ class PcisphSolver
 
     //! Potential energy of the interaction forces, U = sum over fluid pairs i < j of
     //! c_ij m_i m_j Phi(r_ij) plus sum over fluid-solid pairs of c_ib m_i m_b Phi(r_ib), with
-    //! Phi = Force::potential (the force is -grad U). Pairs are those of the last neighbour
-    //! build, at the current positions (Phi and f vanish at k h, so a pair that entered the
-    //! radius since then is missed only to second order). With kinetic energy, this is the
-    //! mechanical energy that the pair forces exchange: the PCISPH pressure, a constraint on
-    //! the density, does no work on motions that keep it. Zero without interaction forces.
+    //! Phi = Force::potential (the force is -grad U), at the current positions. With the
+    //! kinetic energy, this is the mechanical energy that the pair forces exchange: the PCISPH
+    //! pressure, a constraint on the density, does no work on motions that keep it. Zero
+    //! without interaction forces. The pairs come from a binning of its own (the neighbour
+    //! rows may be stale: before the first step, after set_particles or added particles), so
+    //! a call costs a counting sort and one pass over the cells around each particle; fluid
+    //! outside the domain (removed at the next sort) is left out.
     double interaction_energy() const
     {
         double energy = 0;
         if ( !Force::enabled || _fluid.count == 0 )
             return energy;
+        CellBinning<Dim, Scalar, execution_space> bins( _grid );
+        bins.bin( _space, _fluid.x, _fluid.count );
+        const auto perm = bins.permutation();
+        const auto offsets = bins.offsets();
+        const auto solid_offsets = _solid_bins.offsets();
+        const bool solids = _solid.count > 0;
+        const GridGeometry<Dim, Scalar> grid = _grid;
         const Context c = context();
         const Scalar H = _H;
         Kokkos::parallel_reduce(
             "pfsph::PcisphSolver::interaction_energy", fluid_range(),
             KOKKOS_LAMBDA( const int i, double& sum ) PFSPH_INLINE_CALLS {
-                const int pi = c.phase( i );
                 const vec_type xi = c.x( i );
-                double fluid = 0, solid = 0;
+                if ( grid.cell_of( xi ) == grid.cells )
+                    return;
+                const int pi = c.phase( i );
                 // c_ij m_j Phi: fluid pairs are met from both ends (half each), solid pairs once
-                c.fluid_rows.for_all( i, [&]( const int j ) {
-                    fluid += double( c.fluid_coupling( pi, c.phase( j ) ) *
-                                     Force::potential( norm( xi - c.x( j ) ), H ) );
+                double fluid = 0, solid = 0;
+                grid.for_each_row( xi, offsets, [&]( const int begin, const int end ) {
+                    for ( int k = begin; k < end; ++k )
+                    {
+                        const int j = perm( k );
+                        const Scalar r = norm( xi - c.x( j ) );
+                        if ( j != i && r < H )
+                            fluid += double( c.fluid_coupling( pi, c.phase( j ) ) *
+                                             Force::potential( r, H ) );
+                    }
                 } );
-                c.solid_rows.for_all( i, [&]( const int b ) {
-                    solid += double( c.solid_coupling( pi, c.phase_b( b ) ) * c.vb( b ) *
-                                     Force::potential( norm( xi - c.xb( b ) ), H ) );
-                } );
+                if ( solids )
+                    grid.for_each_row( xi, solid_offsets, [&]( const int begin, const int end ) {
+                        for ( int b = begin; b < end; ++b )
+                        {
+                            const Scalar r = norm( xi - c.xb( b ) );
+                            if ( r < H )
+                                solid += double( c.solid_coupling( pi, c.phase_b( b ) ) *
+                                                 c.vb( b ) * Force::potential( r, H ) );
+                        }
+                    } );
                 sum += double( c.rest_density( pi ) * c.v0 ) * ( 0.5 * fluid + solid );
             },
             energy );
