@@ -5,7 +5,7 @@
 #
 # Usage: bash scripts/gpu_run.sh BIN_DIR OUT
 # Environment: PFSPH_PARTS (comma list of head, compare, tests, variants, validation, laplace,
-# akinci3d; default head,tests,variants,validation), PFSPH_TEST_TIMEOUT / PFSPH_BENCH_TIMEOUT /
+# akinci3d, drops; default head,tests,variants,validation), PFSPH_TEST_TIMEOUT / PFSPH_BENCH_TIMEOUT /
 # PFSPH_LAPLACE_TIMEOUT (seconds per program, default 120 / 150 / 300), PFSPH_HEAD_SIZES (default
 # 1e5,1e6,4e6), PFSPH_L3D_AKINCI_STAGES (Akinci calibration rounds, default 1), PFSPH_SOURCE_DIR
 # (the repository, for tests that read scenes; default this one).
@@ -90,6 +90,26 @@ if [[ $parts == *laplace* ]]; then
         --levels 1 "${every[@]}"
     [ -x ./laplace_2d ] && run_laplace ./laplace_2d --ratio 1.0866 --force akinci --kernel wendland \
         --support 3 --k 2 --radii "${PFSPH_L2D_RADII:-14.1,20}" --levels 1 --tc 8 "${every[@]}"
+fi
+if [[ $parts == *drops* && -x ./oscillating_drop ]]; then
+    # Oscillating drops too large for the CPU at the softest setting (docs/PAIRWISE_FORCE.md 6l):
+    # hexagonal starts at R/H 10, 14.1 (one run: their energy-route line) and 3, 20, jittered ones
+    # at R/H 10 and 14.1, side by side on the one GPU.
+    drop=(./oscillating_drop --force akinci --kernel wendland --support 3 --k 2 --periods 2
+        --eps 0.05 --start velocity --energy-every 20)
+    limit=${PFSPH_DROP_TIMEOUT:-420}
+    pids=()
+    timeout "$limit" "${drop[@]}" --radii 10,14.1 --hexagonal > "$out/drops_hex_10_14.log" 2>&1 &
+    pids+=($!)
+    timeout "$limit" "${drop[@]}" --radii 3,20 --hexagonal > "$out/drops_hex_3_20.log" 2>&1 &
+    pids+=($!)
+    for r in 10 14.1; do
+        timeout "$limit" "${drop[@]}" --radii "$r" --jitter 0.05 --seed 1 \
+            > "$out/drops_jitter_$r.log" 2>&1 &
+        pids+=($!)
+    done
+    for p in "${pids[@]}"; do wait "$p"; echo "drop pid $p rc=$?"; done
+    tail -n 12 "$out"/drops_*.log
 fi
 if [[ $parts == *validation* ]]; then
     # Speed against error: the dam-break front (2D) and the Laplace drop, float and double.
