@@ -53,9 +53,8 @@ struct CosineForce
     {
         if ( !( r < H ) )
             return Scalar( 0 );
-        return -Scalar( 2 ) * H /
-               (Scalar( 3 ) * pi<Scalar>)*( Scalar( 1 ) +
-                                            kmath::sin( Scalar( 1.5 ) * pi<Scalar> * r / H ) );
+        const Scalar scale = Scalar( 2 ) * H / ( Scalar( 3 ) * pi<Scalar> );
+        return -scale * ( Scalar( 1 ) + kmath::sin( Scalar( 1.5 ) * pi<Scalar> * r / H ) );
     }
 };
 
