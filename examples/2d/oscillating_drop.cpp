@@ -171,7 +171,6 @@ struct Result
     //! the relaxed drop's cohesion energy (mean over its last capillary time): over several
     //! radii U = u_bulk N + sigma_U 2 pi R gives the static energy-route tension
     double relaxed_energy = 0;
-    int energy_samples = 0;
     int particles = 0, ke_peaks = 0, crossings = 0;
     long long steps = 0;
     double wall = 0;
@@ -356,6 +355,11 @@ Result run( double r_over_H, const st::Options& o )
         if ( ( def[i - 1] > 0 ) != ( def[i] > 0 ) )
             cross.push_back( t[i - 1] +
                              ( t[i] - t[i - 1] ) * def[i - 1] / ( def[i - 1] - def[i] ) );
+    // the first sample at or after each crossing (t.size() when there is none)
+    std::vector<std::size_t> at_cross( cross.size() );
+    for ( std::size_t c = 0; c < cross.size(); ++c )
+        at_cross[c] = static_cast<std::size_t>( std::lower_bound( t.begin(), t.end(), cross[c] ) -
+                                                t.begin() );
     // the sample of largest |D| between consecutive crossings (t.size() when there is none)
     std::vector<std::size_t> extreme( cross.empty() ? 0 : cross.size() - 1, t.size() );
     for ( std::size_t c = 0; c + 1 < cross.size(); ++c )
@@ -369,10 +373,8 @@ Result run( double r_over_H, const st::Options& o )
         // KE / KE_mode at the sample nearest each zero crossing (where the mode's KE peaks)
         double sum = 0, mode = 0; // mode: the mean KE_mode at the crossings
         int used = 0;
-        for ( const double tc_ : cross )
+        for ( const std::size_t i : at_cross )
         {
-            const auto it = std::lower_bound( t.begin(), t.end(), tc_ );
-            const std::size_t i = static_cast<std::size_t>( it - t.begin() );
             if ( i >= t.size() )
                 continue;
             mode += ke_mode[i] / double( cross.size() );
@@ -420,10 +422,8 @@ Result run( double r_over_H, const st::Options& o )
             stiffness += 2 * du / ( e * e );
             ++ks;
         }
-        for ( const double tc_ : cross )
+        for ( const std::size_t i : at_cross )
         {
-            const auto it = std::lower_bound( t.begin(), t.end(), tc_ );
-            const std::size_t i = static_cast<std::size_t>( it - t.begin() );
             if ( i < 1 || i + 1 >= t.size() )
                 continue;
             const double rate = 0.5 * ( def[i + 1] - def[i - 1] ) / ( t[i + 1] - t[i - 1] );
@@ -439,7 +439,6 @@ Result run( double r_over_H, const st::Options& o )
             out.sigma_energy = stiffness / ks / ( 3 * pfsph::pi<double> * R );
             out.mass_ratio = inertia / ms / ( rho * pfsph::pi<double> * R * R * R * R / 2 );
         }
-        out.energy_samples = static_cast<int>( t_energy.size() );
     }
     out.ke_peaks = static_cast<int>( peaks.size() );
     out.crossings = static_cast<int>( cross.size() );
@@ -541,22 +540,12 @@ int main( int argc, char** argv )
     if ( fit_x.size() >= 2 )
     {
         // least squares U / N = u_bulk + sigma_U (2 pi R / N) over the relaxed drops
-        const double k = double( fit_x.size() );
-        double sx = 0, sy = 0, sxx = 0, sxy = 0;
-        for ( std::size_t i = 0; i < fit_x.size(); ++i )
-        {
-            sx += fit_x[i];
-            sy += fit_y[i];
-            sxx += fit_x[i] * fit_x[i];
-            sxy += fit_x[i] * fit_y[i];
-        }
-        const double slope = ( k * sxy - sx * sy ) / ( k * sxx - sx * sx );
+        const auto line = st::fit_line( fit_x, fit_y );
+        const double bulk = line[0], slope = line[1];
         std::printf( "# relaxed drops, U / N = u_bulk + sigma_U 2 pi R / N over %d radii: "
                      "sigma_U / sigma = %.4f, u_bulk = %.6g J/m per particle\n",
-                     static_cast<int>( fit_x.size() ), slope / design_sigma,
-                     ( sy - slope * sx ) / k );
-        // per drop: sigma_U from this drop against the line's u_bulk, and the residual
-        const double bulk = ( sy - slope * sx ) / k;
+                     static_cast<int>( fit_x.size() ), slope / design_sigma, bulk );
+        // per drop: sigma_U from this drop against the line's u_bulk
         for ( std::size_t i = 0; i < fit_x.size(); ++i )
             std::printf( "#   2 pi R / N = %.4e: U / N = %.8g, (U / N - u_bulk) / (2 pi R / N) / "
                          "sigma = %.4f\n",

@@ -330,6 +330,7 @@ class PcisphSolver
         _grid = GridGeometry<Dim, Scalar>::make( lo, hi, _H, _config.domain_lo, _config.domain_hi,
                                                  reach );
         _fluid_bins = CellBinning<Dim, Scalar, execution_space>( _grid );
+        _energy_bins = CellBinning<Dim, Scalar, execution_space>(); // a new grid: made on use
         _solid_bins = CellBinning<Dim, Scalar, execution_space>(
             GridGeometry<Dim, Scalar>::make( lo, hi, _H, reach ) );
 
@@ -1035,18 +1036,21 @@ class PcisphSolver
     //! kinetic energy, this is the mechanical energy that the pair forces exchange: the PCISPH
     //! pressure, a constraint on the density, does no work on motions that keep it. Zero
     //! without interaction forces. The pairs come from a binning of its own (the neighbour
-    //! rows may be stale: before the first step, after set_particles or added particles), so
-    //! a call costs a counting sort and one pass over the cells around each particle; fluid
-    //! outside the domain (removed at the next sort) is left out.
+    //! rows may be stale: before the first step, after set_particles or added particles),
+    //! allocated on the first call, so a call costs a counting sort and one pass over the
+    //! cells around each particle; fluid outside the domain (removed at the next sort) is left
+    //! out.
     double interaction_energy() const
     {
         double energy = 0;
         if ( !Force::enabled || _fluid.count == 0 )
             return energy;
-        CellBinning<Dim, Scalar, execution_space> bins( _grid );
-        bins.bin( _space, _fluid.x, _fluid.count );
-        const auto perm = bins.permutation();
-        const auto offsets = bins.offsets();
+        // a binning of its own, made on the first call after set_particles and kept
+        if ( _energy_bins.offsets().extent( 0 ) == 0 )
+            _energy_bins = CellBinning<Dim, Scalar, execution_space>( _grid );
+        _energy_bins.bin( _space, _fluid.x, _fluid.count );
+        const auto perm = _energy_bins.permutation();
+        const auto offsets = _energy_bins.offsets();
         const auto solid_offsets = _solid_bins.offsets();
         const bool solids = _solid.count > 0;
         const GridGeometry<Dim, Scalar> grid = _grid;
@@ -1357,6 +1361,8 @@ class PcisphSolver
     kernel_type _w{}, _w_large{};
     GridGeometry<Dim, Scalar> _grid{};
     CellBinning<Dim, Scalar, execution_space> _fluid_bins, _solid_bins;
+    //! interaction_energy()'s binning (a diagnostic of a const solver: mutable; empty until used)
+    mutable CellBinning<Dim, Scalar, execution_space> _energy_bins;
     fluid_type _fluid, _fluid_buffer;
     solid_type _solid;
     rows_type _fluid_rows, _solid_rows;
