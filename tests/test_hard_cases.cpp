@@ -1,11 +1,13 @@
 //! Hard cases of the PCISPH solver: particles leaving the domain, particles stacked on one
 //! point, time-step requests far above the stability limit, an empty fluid, blow-up
-//! detection, a compressed start, and rejection of invalid configurations (every message
-//! names the offending field). 2D and 3D, double and float.
+//! detection, a compressed start, bit-identical repeated runs, and rejection of invalid
+//! configurations (every message names the offending field). 2D and 3D, double and float.
 
 #include "test_support.hpp"
 
+#include <pfsph/models/calibration.hpp>
 #include <pfsph/models/coefficients.hpp>
+#include <pfsph/models/interaction_force.hpp>
 #include <pfsph/solvers/pcisph.hpp>
 
 #include <gtest/gtest.h>
@@ -491,6 +493,80 @@ TYPED_TEST( HardCaseTest, ExtrapolatedWallPressureCompressedStartRelaxes )
     EXPECT_GT( lowest, 0.095 + 0.2 * dx );
     EXPECT_EQ( solver.fluid().count, static_cast<int>( x.size() ) );
     EXPECT_TRUE( state_finite( solver ) );
+}
+
+// Two runs from the same particles are bit-identical: the cell sort orders each cell by index
+// (its atomics alone would order by thread timing), the fluid loops' dynamic chunks write only
+// their own particles, and floating-point sums split statically. A jittered block falls on a
+// floor with gravity, viscosity and interaction forces, so the pressure iterations vary from
+// step to step. (The extrapolated wall pressure sums with atomics: not covered.)
+TYPED_TEST( HardCaseTest, RepeatedRunIsBitIdentical )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    using vec_type = typename TypeParam::vec_type;
+    constexpr int Dim = TypeParam::dim;
+    const double dx = 0.01;
+    const int m = Dim == 2 ? 64 : 16;
+    const int n[3] = { m, m, m };
+    std::mt19937 rng( 11 );
+    auto lo = pfsph_test::constant_vec<Dim, Scalar>( 0.2 );
+    lo[Dim - 1] = Scalar( 0.1 + 0.5 * dx );
+    const auto x = pfsph_test::jittered_block<Dim, Scalar>( rng, lo, n, 0.97 * dx, 0.1 * dx );
+    const std::vector<vec_type> v( x.size(), vec_type::zero() );
+    const std::vector<int> phase( x.size(), 0 );
+    const int floor_n[3] = { m + 12, Dim == 2 ? 3 : m + 12, 3 };
+    auto floor_lo = pfsph_test::constant_vec<Dim, Scalar>( 0.2 - 6 * dx );
+    floor_lo[Dim - 1] = Scalar( 0.1 - 2.5 * dx );
+    const auto xs = pfsph_test::lattice_block<Dim, Scalar>( floor_lo, floor_n, dx );
+    const std::vector<int> solid_phase( xs.size(), 1 );
+    auto config = unit_config<Dim, Scalar>();
+    config.gravity[Dim - 1] = Scalar( -9.81 );
+    config.viscosity = Scalar( 1e-5 );
+    pfsph::CoefficientMatrix c( 2 );
+    c.set( 0, 0,
+           pfsph::coefficients_for_surface_tension( 0.0728, 1000.0, dx, Dim,
+                                                    pfsph::ForceShape::cosine ) );
+    c.set( 0, 1, 0.5 * c( 0, 0 ) );
+
+    struct Run
+    {
+        std::vector<vec_type> x, v;
+        std::vector<int> iterations;
+    };
+    auto run = [&]() {
+        pfsph::PcisphSolver<Dim, Scalar, exec, pfsph::CubicSpline, pfsph::CosineForce> solver(
+            config, water_and_wall(), c );
+        solver.set_particles( x, v, phase, xs, solid_phase );
+        Run out;
+        for ( int s = 0; s < 30; ++s )
+        {
+            const pfsph::StepReport report = solver.step();
+            EXPECT_EQ( report.status, pfsph::StepReport::Status::ok ) << report.reason;
+            out.iterations.push_back( report.iterations );
+        }
+        const auto xf = pfsph_test::host_copy( solver.fluid().x );
+        const auto vf = pfsph_test::host_copy( solver.fluid().v );
+        for ( int i = 0; i < solver.fluid().count; ++i )
+        {
+            out.x.push_back( xf( i ) );
+            out.v.push_back( vf( i ) );
+        }
+        return out;
+    };
+    const Run a = run(), b = run();
+    EXPECT_EQ( a.iterations, b.iterations );
+    ASSERT_EQ( a.x.size(), x.size() );
+    ASSERT_EQ( b.x.size(), x.size() );
+    int differ = 0;
+    for ( std::size_t i = 0; i < a.x.size(); ++i )
+        for ( int d = 0; d < Dim; ++d )
+            differ += a.x[i][d] == b.x[i][d] && a.v[i][d] == b.v[i][d] ? 0 : 1;
+    EXPECT_EQ( differ, 0 ) << "coordinates that differ between the two runs, with "
+                           << Kokkos::DefaultExecutionSpace().concurrency() << " threads";
+    int moved = 0;
+    for ( std::size_t i = 0; i < a.x.size(); ++i )
+        moved += a.v[i][Dim - 1] < Scalar( 0 ) ? 1 : 0;
+    EXPECT_GT( moved, 0 ); // the runs did something
 }
 
 // ---------------------------------------------------------------------------------------------

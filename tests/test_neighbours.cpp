@@ -193,14 +193,19 @@ Binned<Dim, Scalar> bin_points( const std::vector<pfsph::Vec<Dim, Scalar>>& poin
     EXPECT_EQ( offsets( 0 ), 0 );
     EXPECT_EQ( offsets( b.grid.cells ), b.inside );
     EXPECT_EQ( offsets( b.grid.cells + 1 ), n );
-    int misplaced = 0;
+    int misplaced = 0, unordered = 0;
     for ( int c = 0; c <= b.grid.cells; ++c )
     {
         EXPECT_LE( offsets( c ), offsets( c + 1 ) );
         for ( int k = offsets( c ); k < offsets( c + 1 ); ++k )
+        {
             misplaced += b.grid.cell_of( b.sorted_host[k] ) == c ? 0 : 1;
+            unordered += k > offsets( c ) && perm( k ) <= perm( k - 1 ) ? 1 : 0;
+        }
     }
     EXPECT_EQ( misplaced, 0 ) << "points outside their cell's range";
+    EXPECT_EQ( unordered, 0 ) << "a cell's points out of index order (the sort must not depend "
+                                 "on thread timing)";
     for ( int k = 0; k < n; ++k )
         EXPECT_EQ( b.grid.inside( b.sorted_host[k] ), k < b.inside ) << "sorted point " << k;
     b.sorted = pfsph_test::to_view<Dim, Scalar>( b.sorted_host, "test::sorted" );
@@ -250,6 +255,24 @@ TYPED_TEST( NeighbourTest, RandomPointsMatchBruteForce )
 }
 
 // A dense blob (rows of hundreds, far above the default capacity of 16) inside sparse points.
+//! A stack of many points in one cell (the heap-sort path of the in-cell ordering) beside
+//! sparse ones, in shuffled order: still a bijection, each cell's points in index order.
+TYPED_TEST( NeighbourTest, StackInOneCellIsOrderedByIndex )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    constexpr int Dim = TypeParam::dim;
+    std::mt19937 rng( 7 );
+    const auto lo = pfsph_test::constant_vec<Dim, Scalar>( 0.0 );
+    const auto hi = pfsph_test::constant_vec<Dim, Scalar>( 1.0 );
+    auto points = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, 300 );
+    const auto centre = pfsph_test::constant_vec<Dim, Scalar>( 0.5 );
+    for ( int k = 0; k < 1500; ++k )
+        points.push_back( centre );
+    std::shuffle( points.begin(), points.end(), rng );
+    const auto b = bin_points<Dim, Scalar>( points, lo, hi, Scalar( 0.1 ) );
+    EXPECT_EQ( b.inside, 1800 );
+}
+
 TYPED_TEST( NeighbourTest, ClusteredPointsMatchBruteForce )
 {
     using Scalar = typename TypeParam::scalar_type;

@@ -207,12 +207,63 @@ class CellBinning
         Kokkos::parallel_for(
             "pfsph::CellBinning::scatter", Kokkos::RangePolicy<execution_space>( space, 0, n ),
             KOKKOS_LAMBDA( const int i ) { perm( offsets( cell( i ) ) + rank( i ) ) = i; } );
+        // The atomic ranks order a cell's particles by thread timing; ordering each cell by
+        // index makes the permutation, and so every sum over neighbours, the same in every run.
+        Kokkos::parallel_for(
+            "pfsph::CellBinning::order", Kokkos::RangePolicy<execution_space>( space, 0, bins ),
+            KOKKOS_LAMBDA( const int c ) {
+                sort_indices( perm, offsets( c ), offsets( c + 1 ) );
+            } );
         int inside = 0;
         auto sentinel = Kokkos::subview( offsets, g.cells );
         Kokkos::deep_copy( inside, sentinel );
         _inside = inside;
         Kokkos::Profiling::popRegion();
         return inside;
+    }
+
+    //! Sorts `v(begin .. end-1)` ascending: insertion sort for the particles of a cell (nearly
+    //! sorted after the previous step's reordering, so about one comparison each), heap sort
+    //! beyond 256, so that a stack of many particles in one cell costs n log n.
+    template <class View>
+    KOKKOS_INLINE_FUNCTION static void sort_indices( const View& v, const int begin, const int end )
+    {
+        const int n = end - begin;
+        if ( n <= 256 )
+        {
+            for ( int a = begin + 1; a < end; ++a )
+            {
+                const int key = v( a );
+                int b = a - 1;
+                for ( ; b >= begin && v( b ) > key; --b )
+                    v( b + 1 ) = v( b );
+                v( b + 1 ) = key;
+            }
+            return;
+        }
+        // Max-heap on v(begin + 0 .. n-1), then repeatedly move the maximum to the end.
+        auto sift = [&]( int root, const int size ) {
+            const int key = v( begin + root );
+            for ( int child = 2 * root + 1; child < size; child = 2 * root + 1 )
+            {
+                if ( child + 1 < size && v( begin + child + 1 ) > v( begin + child ) )
+                    ++child;
+                if ( v( begin + child ) <= key )
+                    break;
+                v( begin + root ) = v( begin + child );
+                root = child;
+            }
+            v( begin + root ) = key;
+        };
+        for ( int root = n / 2 - 1; root >= 0; --root )
+            sift( root, n );
+        for ( int size = n - 1; size > 0; --size )
+        {
+            const int top = v( begin );
+            v( begin ) = v( begin + size );
+            v( begin + size ) = top;
+            sift( 0, size );
+        }
     }
 
   private:

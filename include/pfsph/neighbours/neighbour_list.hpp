@@ -13,6 +13,13 @@
 namespace pfsph
 {
 
+//! Policy of loops over neighbour rows: their lengths vary (walls, free surfaces), so OpenMP
+//! threads take chunks dynamically; GPU backends ignore the schedule. The results do not depend
+//! on which thread takes which chunk (each particle writes only its own entries; reductions
+//! over it are integer or max), so runs stay reproducible.
+template <class ExecutionSpace>
+using row_policy = Kokkos::RangePolicy<ExecutionSpace, Kokkos::Schedule<Kokkos::Dynamic>>;
+
 //! Neighbour rows of one particle set against one other (fluid-fluid or fluid-solid).
 template <class ExecutionSpace>
 struct NeighbourRows
@@ -128,7 +135,7 @@ int build_neighbour_rows( const ExecutionSpace& space, NeighbourRows<ExecutionSp
     const int cap = rows.capacity;
     int longest = 0, longest_near = 0;
     Kokkos::parallel_reduce(
-        "pfsph::build_neighbour_rows", Kokkos::RangePolicy<ExecutionSpace>( space, 0, nq ),
+        "pfsph::build_neighbour_rows", row_policy<ExecutionSpace>( space, 0, nq ),
         KOKKOS_LAMBDA( const int i, int& most, int& most_near ) PFSPH_INLINE_CALLS {
             const int length = fill_neighbour_row( grid, i, xq( i ), same_set ? i : -1, xs, offsets,
                                                    table, near, far, cap, r2_small, r2_large );
@@ -180,7 +187,7 @@ void build_neighbour_rows_pair( const ExecutionSpace& space,
     const int cap_a = a.capacity, cap_b = b.capacity;
     int longest_a = 0, longest_b = 0, near_a = 0, near_b = 0;
     Kokkos::parallel_reduce(
-        "pfsph::build_neighbour_rows_pair", Kokkos::RangePolicy<ExecutionSpace>( space, 0, nq ),
+        "pfsph::build_neighbour_rows_pair", row_policy<ExecutionSpace>( space, 0, nq ),
         KOKKOS_LAMBDA( const int i, int& most_a, int& most_b, int& most_near_a, int& most_near_b )
             PFSPH_INLINE_CALLS {
                 const auto xi = xq( i );

@@ -770,7 +770,7 @@ class PcisphSolver
         if ( c.extrapolate )
             Kokkos::deep_copy( _space, _pb_sum, Scalar( 0 ) );
         Kokkos::parallel_reduce(
-            "pfsph::PcisphSolver::correct_density", fluid_range(),
+            "pfsph::PcisphSolver::correct_density", fluid_range_ordered(),
             KOKKOS_LAMBDA( const int i, Scalar& err_sum ) PFSPH_INLINE_CALLS {
                 if ( loop_limited( loop, slot, push_limit2 ) )
                     return;
@@ -1057,7 +1057,7 @@ class PcisphSolver
         const Context c = context();
         const Scalar H = _H;
         Kokkos::parallel_reduce(
-            "pfsph::PcisphSolver::interaction_energy", fluid_range(),
+            "pfsph::PcisphSolver::interaction_energy", fluid_range_ordered(),
             KOKKOS_LAMBDA( const int i, double& sum ) PFSPH_INLINE_CALLS {
                 const vec_type xi = c.x( i );
                 if ( grid.cell_of( xi ) == grid.cells )
@@ -1091,8 +1091,17 @@ class PcisphSolver
         return energy;
     }
 
-    //! The launch range over the fluid particles.
-    Kokkos::RangePolicy<execution_space> fluid_range() const
+    //! The launch range over the fluid particles. Dynamic scheduling (OpenMP; GPUs ignore it)
+    //! balances the threads where the work per particle varies (wall neighbours, free surface):
+    //! the 3D dam-break step at 10^5 particles on 2 threads took 6-18 % less (docs/BENCHMARKS.md,
+    //! session 11). Loops that sum floating-point values take `fluid_range_ordered()`.
+    using fluid_policy = row_policy<execution_space>;
+    fluid_policy fluid_range() const { return fluid_policy( _space, 0, _fluid.count ); }
+
+    //! The fluid range split statically: a floating-point sum over it adds the same partial sums
+    //! in the same order in every run (with dynamic chunks the grouping follows thread timing,
+    //! and the density error's last bits would decide the iteration count differently).
+    Kokkos::RangePolicy<execution_space> fluid_range_ordered() const
     {
         return Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count );
     }
