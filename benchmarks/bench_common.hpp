@@ -808,7 +808,7 @@ void describe_solver( const Solver& s, CaseResult& r )
     r.dx = double( s.config().spacing );
     r.min_iterations = s.config().min_iterations;
     r.grid_reach = s.config().grid_reach;
-    r.gradient_cache = s.config().cache_kernel_gradients;
+    r.gradient_cache = s.caches_kernel_gradients();
     r.evaluation = !Solver::force_type::enabled ? "-"
                    : s.config().evaluation == pfsph::InteractionEvaluation::per_iteration
                        ? "per_iteration"

@@ -14,6 +14,7 @@
 #include "bench_common.hpp"
 
 #include <iostream>
+#include <optional>
 
 using namespace pfsph_bench;
 
@@ -31,7 +32,9 @@ const char* usage = R"(usage: dam_break [options]
   --min-iterations N     PCISPH minimum iterations (default 2; 3 for full)
   --max-iterations N     (default 50)
   --grid-reach N         neighbour-grid cells per search radius, 1, 2 or 3 (default 2)
-  --gradient-cache on|off  PcisphConfig::cache_kernel_gradients (default on)
+  --gradient-cache on|off|auto
+                         PcisphConfig::cache_kernel_gradients (default auto: on for CPU
+                         backends, off for GPUs)
   --tolerance X          mean density error to stop at (default 0.01)
   --sizes a,b,c          approximate fluid counts (default 2D 5k,20k,80k; 3D 10k,100k;
                          1e6 in 3D only on request, e.g. --dim 3 --sizes 1e4,1e5,1e6)
@@ -61,7 +64,7 @@ struct DamOptions
     int min_iterations = -1;
     int max_iterations = 50;
     int grid_reach = 2;
-    bool gradient_cache = true;
+    std::optional<bool> gradient_cache; //!< unset: the solver's choice for the backend
     double tolerance = 0.01;
     std::vector<long> sizes; //!< empty: per-dimension defaults
     TimingOptions timing;
@@ -386,10 +389,11 @@ int main( int argc, char* argv[] )
         o.evaluation = parse_evaluation( opt.get( "evaluation", "per_iteration" ) );
         o.min_iterations = static_cast<int>( opt.get_int( "min-iterations", -1 ) );
         o.grid_reach = static_cast<int>( opt.get_int( "grid-reach", 2 ) );
-        const std::string cache = opt.get( "gradient-cache", "on" );
-        if ( cache != "on" && cache != "off" )
-            throw std::invalid_argument( "--gradient-cache must be on or off" );
-        o.gradient_cache = cache == "on";
+        const std::string cache = opt.get( "gradient-cache", "auto" );
+        if ( cache != "on" && cache != "off" && cache != "auto" )
+            throw std::invalid_argument( "--gradient-cache must be on, off or auto" );
+        if ( cache != "auto" )
+            o.gradient_cache = cache == "on";
         o.max_iterations = static_cast<int>( opt.get_int( "max-iterations", 50 ) );
         o.tolerance = opt.get_double( "tolerance", o.tolerance );
         o.sizes = opt.get_counts( "sizes", {} );

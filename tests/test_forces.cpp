@@ -522,8 +522,8 @@ TYPED_TEST( ForceTest, PressureForceIsAntisymmetric )
 // by compute_non_pressure, or evaluated again), never the result: a jittered block of two fluids
 // on a wall of solid particles, compressed, with both wall-pressure models and the per-particle
 // gradient normalisation; one correction pass gives the same pressure acceleration, and ten
-// full steps the same positions. Particles are matched by position (the counting sort's order
-// within a cell depends on the threads' timing).
+// full steps the same positions. Particles are matched by position, so that the comparison
+// does not rest on the cell sort's order.
 template <int Dim>
 struct PressureRun
 {
@@ -634,6 +634,21 @@ TYPED_TEST( ForceTest, StoredGradientsGiveTheSamePressure )
                     << ( wall == pfsph::BoundaryPressure::akinci ? "akinci" : "extrapolated" )
                     << ", local gamma " << local_gamma;
             }
+}
+
+// Left unset, the gradient cache follows the backend: on where the execution space's memory is
+// host memory (it saves 11-27 % on the CPU), off on devices (it cost 1-4 % on H100 and H200).
+TYPED_TEST( ForceTest, GradientCacheDefaultFollowsTheBackend )
+{
+    using Scalar = typename TypeParam::scalar_type;
+    constexpr int Dim = TypeParam::dim;
+    using Solver = SolverOf<TypeParam, pfsph::NoForce>;
+    constexpr bool host =
+        Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Solver::memory_space>::accessible;
+    auto config = base_config<Dim, Scalar>( 0.02 );
+    EXPECT_EQ( Solver( config, three_phases() ).caches_kernel_gradients(), host );
+    config.cache_kernel_gradients = !host;
+    EXPECT_EQ( Solver( config, three_phases() ).caches_kernel_gradients(), !host );
 }
 
 // The viscous force (Morris) is antisymmetric too: gravity off, random velocities, the total

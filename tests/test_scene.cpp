@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -621,9 +622,13 @@ TEST_P( SceneTest, OutputInteractionEnergy )
 TEST_P( SceneTest, SolverGradientCache )
 {
     json scene = base_scene( dim() );
-    EXPECT_TRUE( pfsph::parse_scene( scene, source ).solver.cache_kernel_gradients );
+    EXPECT_FALSE( pfsph::parse_scene( scene, source ).solver.cache_kernel_gradients.has_value() );
     scene["solver"] = { { "cache_kernel_gradients", false } };
-    EXPECT_FALSE( pfsph::parse_scene( scene, source ).solver.cache_kernel_gradients );
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).solver.cache_kernel_gradients,
+               std::optional<bool>( false ) );
+    scene["solver"] = { { "cache_kernel_gradients", true } };
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).solver.cache_kernel_gradients,
+               std::optional<bool>( true ) );
     scene["solver"] = { { "cache_kernel_gradients", "no" } };
     expect_error( scene, "solver.cache_kernel_gradients", "expected true or false" );
 }

@@ -884,7 +884,7 @@ class SceneRun
         summary["filter"] = _spec.interaction.filter.enabled && _spec.interaction.force != "none";
         summary["surface_area_minimisation"] = _spec.interaction.surface_area_minimisation;
         summary["pair_force_safety"] = _spec.time.pair_force_safety;
-        summary["cache_kernel_gradients"] = _spec.solver.cache_kernel_gradients;
+        summary["cache_kernel_gradients"] = _solver.caches_kernel_gradients();
         summary["execution_space"] = Kokkos::DefaultExecutionSpace::name();
         summary["concurrency"] = Kokkos::DefaultExecutionSpace().concurrency();
         summary["particles"] = { { "fluid", _initial_fluid },

@@ -514,7 +514,8 @@ inline void read_models( SceneSpec& spec, const ObjectReader& root )
             reader.choice( "boundary_pressure", { "akinci", "extrapolated" }, "akinci" );
         solver.local_gradient_normalisation =
             reader.boolean( "local_gradient_normalisation", false );
-        solver.cache_kernel_gradients = reader.boolean( "cache_kernel_gradients", true );
+        if ( reader.has( "cache_kernel_gradients" ) )
+            solver.cache_kernel_gradients = reader.boolean( "cache_kernel_gradients", true );
         solver.particle_shifting =
             reader.number( "particle_shifting", interval( 0.0, 1.0, true, true ), 0.0 );
         solver.shifting_velocity_correction =

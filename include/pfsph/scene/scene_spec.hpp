@@ -78,9 +78,10 @@ struct SolverSpec
     std::string boundary_pressure = "akinci";
     //! Per-particle gradient normalisation gamma_i instead of the lattice constant.
     bool local_gradient_normalisation = false;
-    //! Store grad W_ij per pair for the pressure passes (faster, Dim scalars per pair within h;
-    //! PcisphConfig::cache_kernel_gradients); false evaluates them in every pass.
-    bool cache_kernel_gradients = true;
+    //! Store grad W_ij per pair for the pressure passes (Dim scalars per pair within h;
+    //! PcisphConfig::cache_kernel_gradients); false evaluates them in every pass; unset: on
+    //! for CPU backends, off for GPUs.
+    std::optional<bool> cache_kernel_gradients;
     //! D of the particle shifting after each step, in [0, 1] (0: off; PcisphConfig, see
     //! models/particle_shifting.hpp and docs/PAIRWISE_FORCE.md 6c)
     double particle_shifting = 0.0;

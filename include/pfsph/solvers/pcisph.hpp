@@ -575,7 +575,7 @@ class PcisphSolver
         build_neighbour_rows_pair( _space, _fluid_rows, _solid_rows, _fluid.x, inside,
                                    _fluid_bins.offsets(), _solid.x, _solid_bins.offsets(), _grid,
                                    _h, _H );
-        if ( _config.cache_kernel_gradients )
+        if ( caches_kernel_gradients() )
         {
             reserve_gradients( _fluid_grad, _fluid_rows, inside,
                                "pfsph::PcisphSolver::fluid_grad" );
@@ -978,6 +978,13 @@ class PcisphSolver
 
     // ---- access ----
     const config_type& config() const { return _config; }
+    //! Whether the pressure passes read stored kernel gradients: the configuration's choice, or
+    //! where it leaves it open, yes on host execution spaces and no on devices.
+    bool caches_kernel_gradients() const
+    {
+        return _config.cache_kernel_gradients.value_or(
+            Kokkos::SpaceAccessibility<Kokkos::HostSpace, memory_space>::accessible );
+    }
     const std::vector<Phase>& phases() const { return _phases; }
     const CoefficientMatrix& coefficients() const { return _coefficients; }
     const fluid_type& fluid() const { return _fluid; }
@@ -1133,7 +1140,7 @@ class PcisphSolver
         c.phase_b = _solid.phase;
         c.fluid_rows = _fluid_rows;
         c.solid_rows = _solid_rows;
-        c.cache_gradients = _config.cache_kernel_gradients;
+        c.cache_gradients = caches_kernel_gradients();
         c.fluid_grad = _fluid_grad;
         c.solid_grad = _solid_grad;
         c.rest_density = _rest_density;

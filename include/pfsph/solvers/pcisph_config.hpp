@@ -6,6 +6,7 @@
 #include <pfsph/core/vec.hpp>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -77,8 +78,10 @@ struct PcisphConfig
     //! by the non-pressure pass, read by every pressure pass of the step: 3-4x faster pressure
     //! passes on the 2-core CPU, docs/BENCHMARKS.md session 9) at Dim scalars of memory per
     //! pair (3D float dam break at 10^5 particles: 77 -> 153 MB); false: each pressure pass
-    //! evaluates them again. Changes speed and memory, never results.
-    bool cache_kernel_gradients = true;
+    //! evaluates them again. Unset: on for host execution spaces, off for devices, where
+    //! reading the stored gradients measured 1-4 % slower than evaluating them again (H100 and
+    //! H200, docs/GPU.md sessions 11-12). Changes speed and memory, never results.
+    std::optional<bool> cache_kernel_gradients;
     Scalar density_tolerance = Scalar( 0.01 ); //!< mean relative compression to stop at
     int min_iterations = 2;
     int max_iterations = 50;
