@@ -209,10 +209,13 @@ class CellBinning
             KOKKOS_LAMBDA( const int i ) { perm( offsets( cell( i ) ) + rank( i ) ) = i; } );
         // The atomic ranks order a cell's particles by thread timing; ordering each cell by
         // index makes the permutation, and so every sum over neighbours, the same in every run.
+        // The particle that took rank 0 sorts its cell: one pass over the particles, which in
+        // a grid of cells of R / reach are several times fewer than the cells.
         Kokkos::parallel_for(
-            "pfsph::CellBinning::order", Kokkos::RangePolicy<execution_space>( space, 0, bins ),
-            KOKKOS_LAMBDA( const int c ) {
-                sort_indices( perm, offsets( c ), offsets( c + 1 ) );
+            "pfsph::CellBinning::order", Kokkos::RangePolicy<execution_space>( space, 0, n ),
+            KOKKOS_LAMBDA( const int i ) {
+                if ( rank( i ) == 0 )
+                    sort_indices( perm, offsets( cell( i ) ), offsets( cell( i ) + 1 ) );
             } );
         int inside = 0;
         auto sentinel = Kokkos::subview( offsets, g.cells );
