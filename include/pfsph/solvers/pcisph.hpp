@@ -1100,8 +1100,9 @@ class PcisphSolver
 
     //! The launch range over the fluid particles. Dynamic scheduling (OpenMP; GPUs ignore it)
     //! balances the threads where the work per particle varies (wall neighbours, free surface):
-    //! the 3D dam-break step at 10^5 particles on 2 threads took 6-18 % less (docs/BENCHMARKS.md,
-    //! session 11). Loops that sum floating-point values take `fluid_range_ordered()`.
+    //! the 3D dam-break step at 10^5 particles on 2 threads took 4-14 % less, the 2D one did not
+    //! change (docs/BENCHMARKS.md, sessions 11-12). Loops that sum floating-point values take
+    //! `fluid_range_ordered()`.
     using fluid_policy = row_policy<execution_space>;
     fluid_policy fluid_range() const { return fluid_policy( _space, 0, _fluid.count ); }
 
