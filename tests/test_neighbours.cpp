@@ -254,25 +254,22 @@ TYPED_TEST( NeighbourTest, RandomPointsMatchBruteForce )
     check_self_rows<Dim, Scalar>( points, lo, hi, h, R, "random" );
 }
 
-// A dense blob (rows of hundreds, far above the default capacity of 16) inside sparse points.
 //! A stack of many points in one cell (the heap-sort path of the in-cell ordering) beside
 //! sparse ones, in shuffled order: still a bijection, each cell's points in index order.
 TYPED_TEST( NeighbourTest, StackInOneCellIsOrderedByIndex )
 {
     using Scalar = typename TypeParam::scalar_type;
     constexpr int Dim = TypeParam::dim;
+    const auto corner = []( double c ) { return pfsph_test::constant_vec<Dim, Scalar>( c ); };
     std::mt19937 rng( 7 );
-    const auto lo = pfsph_test::constant_vec<Dim, Scalar>( 0.0 );
-    const auto hi = pfsph_test::constant_vec<Dim, Scalar>( 1.0 );
-    auto points = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, 300 );
-    const auto centre = pfsph_test::constant_vec<Dim, Scalar>( 0.5 );
-    for ( int k = 0; k < 1500; ++k )
-        points.push_back( centre );
+    auto points = pfsph_test::random_cloud<Dim, Scalar>( rng, corner( 0 ), corner( 1 ), 300 );
+    points.insert( points.end(), 1500, corner( 0.5 ) );
     std::shuffle( points.begin(), points.end(), rng );
-    const auto b = bin_points<Dim, Scalar>( points, lo, hi, Scalar( 0.1 ) );
-    EXPECT_EQ( b.inside, 1800 );
+    const auto binned = bin_points<Dim, Scalar>( points, corner( 0 ), corner( 1 ), Scalar( 0.1 ) );
+    EXPECT_EQ( binned.inside, 1800 );
 }
 
+// A dense blob (rows of hundreds, far above the default capacity of 16) inside sparse points.
 TYPED_TEST( NeighbourTest, ClusteredPointsMatchBruteForce )
 {
     using Scalar = typename TypeParam::scalar_type;
