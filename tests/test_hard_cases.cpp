@@ -93,6 +93,18 @@ void add_block( std::vector<pfsph::Vec<Dim, Scalar>>& x, std::vector<pfsph::Vec<
     phase.resize( x.size(), 0 );
 }
 
+//! A floor of three lattice layers of spacing `dx` with its top layer at height `top`, `wide`
+//! particles along each horizontal axis from `x_lo`.
+template <int Dim, class Scalar>
+std::vector<pfsph::Vec<Dim, Scalar>> three_layer_floor( double x_lo, int wide, double top,
+                                                        double dx )
+{
+    const int n[3] = { wide, Dim == 2 ? 3 : wide, 3 };
+    auto lo = pfsph_test::constant_vec<Dim, Scalar>( x_lo );
+    lo[Dim - 1] = Scalar( top - 2 * dx );
+    return pfsph_test::lattice_block<Dim, Scalar>( lo, n, dx );
+}
+
 // (a) A particle that leaves the domain is removed at the start of the next step and counted
 // in StepReport::removed and removed_total; one that starts outside is removed in the first
 // step. The rest of the state stays finite and ok.
@@ -465,11 +477,7 @@ TYPED_TEST( HardCaseTest, ExtrapolatedWallPressureCompressedStartRelaxes )
     lo[Dim - 1] = Scalar( 0.1 + 0.5 * dx );
     add_block<Dim, Scalar>( x, v, phase, lo, n, 0.95 * dx );
     // A floor of three layers under the block, reaching one block width beyond it on each side.
-    const int wide = 3 * m;
-    const int floor_n[3] = { wide, Dim == 2 ? 3 : wide, 3 };
-    auto floor_lo = pfsph_test::constant_vec<Dim, Scalar>( 0.4 - m * dx );
-    floor_lo[Dim - 1] = Scalar( 0.1 - 2.5 * dx );
-    xs = pfsph_test::lattice_block<Dim, Scalar>( floor_lo, floor_n, dx );
+    xs = three_layer_floor<Dim, Scalar>( 0.4 - m * dx, 3 * m, 0.1 - 0.5 * dx, dx );
     solid_phase.assign( xs.size(), 1 );
     auto config = unit_config<Dim, Scalar>();
     config.gravity[Dim - 1] = Scalar( -9.81 );
@@ -514,10 +522,7 @@ TYPED_TEST( HardCaseTest, RepeatedRunIsBitIdentical )
     const auto x = pfsph_test::jittered_block<Dim, Scalar>( rng, lo, n, 0.97 * dx, 0.1 * dx );
     const std::vector<vec_type> v( x.size(), vec_type::zero() );
     const std::vector<int> phase( x.size(), 0 );
-    const int floor_n[3] = { m + 12, Dim == 2 ? 3 : m + 12, 3 };
-    auto floor_lo = pfsph_test::constant_vec<Dim, Scalar>( 0.2 - 6 * dx );
-    floor_lo[Dim - 1] = Scalar( 0.1 - 2.5 * dx );
-    const auto xs = pfsph_test::lattice_block<Dim, Scalar>( floor_lo, floor_n, dx );
+    const auto xs = three_layer_floor<Dim, Scalar>( 0.2 - 6 * dx, m + 12, 0.1 - 0.5 * dx, dx );
     const std::vector<int> solid_phase( xs.size(), 1 );
     auto config = unit_config<Dim, Scalar>();
     config.gravity[Dim - 1] = Scalar( -9.81 );
@@ -557,15 +562,15 @@ TYPED_TEST( HardCaseTest, RepeatedRunIsBitIdentical )
     EXPECT_EQ( a.iterations, b.iterations );
     ASSERT_EQ( a.x.size(), x.size() );
     ASSERT_EQ( b.x.size(), x.size() );
-    int differ = 0;
+    int differ = 0, moved = 0;
     for ( std::size_t i = 0; i < a.x.size(); ++i )
+    {
         for ( int d = 0; d < Dim; ++d )
             differ += a.x[i][d] == b.x[i][d] && a.v[i][d] == b.v[i][d] ? 0 : 1;
+        moved += a.v[i][Dim - 1] < Scalar( 0 ) ? 1 : 0;
+    }
     EXPECT_EQ( differ, 0 ) << "coordinates that differ between the two runs, with "
                            << Kokkos::DefaultExecutionSpace().concurrency() << " threads";
-    int moved = 0;
-    for ( std::size_t i = 0; i < a.x.size(); ++i )
-        moved += a.v[i][Dim - 1] < Scalar( 0 ) ? 1 : 0;
     EXPECT_GT( moved, 0 ); // the runs did something
 }
 
