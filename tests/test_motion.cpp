@@ -148,12 +148,13 @@ TYPED_TEST( MotionTest, KinematicsAreConsistent )
         }
     EXPECT_NEAR( swing.max_speed(), 0.03 * 2 * pfsph::pi<double> / 0.8, 1e-7 );
     auto lo = pfsph::Vec<Dim, S>::zero(), hi = lo;
-    swing.extent( lo, hi );
-    EXPECT_NEAR( lo[0], -0.03, 1e-7 );
-    EXPECT_NEAR( hi[0], 0.03, 1e-7 );
-    lift.extent( lo, hi );
-    EXPECT_NEAR( hi[Dim - 1], 0.5, 1e-7 );
-    EXPECT_EQ( lo[Dim - 1], S( 0 ) );
+    const auto x0 = pfsph_test::constant_vec<Dim, S>( 0.25 );
+    swing.sweep( x0, lo, hi );
+    EXPECT_NEAR( lo[0], 0.25 - 0.03, 1e-7 );
+    EXPECT_NEAR( hi[0], 0.25 + 0.03, 1e-7 );
+    lift.sweep( x0, lo, hi );
+    EXPECT_NEAR( hi[Dim - 1], 0.75, 1e-7 );
+    EXPECT_EQ( lo[Dim - 1], S( 0.25 ) );
 }
 
 //! After steps of a moving gate (phase 2) beside a static wall (phase 1), every solid particle
@@ -361,6 +362,240 @@ TYPED_TEST( MotionTest, NoSlipPlateDragsTheFluidFreeSlipDoesNot )
     EXPECT_LT( std::fabs( bottom_vx[1] ), 0.02 * U );
 }
 
+//! Rotations: theta' is the derivative of theta, R is a rotation (distances to the pivot and
+//! between particles kept), a quarter turn about +z maps x to y, and a point's velocity is the
+//! derivative of its position; in 3D about a tilted axis, which stays fixed.
+TYPED_TEST( MotionTest, RotationKinematicsAreConsistent )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    using M = Motion<TypeParam>;
+    using V = pfsph::Vec<Dim, S>;
+    const double pi = pfsph::pi<double>;
+    const V pivot = make_vec<Dim, S>( 0.1, -0.2, 0.3 );
+    const typename M::axis_type z{ { 0, 0, 1 } }, tilted{ { 1, 2, 2 } };
+    // pi/2 rad/s after a 0.2 s ramp from t = 0.1, stopping after a full turn
+    const M spin = M::rotating( 1, pivot, 0.5 * pi, 2 * pi, 0.2, 0.1 );
+    EXPECT_EQ( spin.angle_at( 0.1 ), 0.0 );
+    EXPECT_NEAR( spin.angle_at( 0.3 ), 0.5 * 0.5 * pi * 0.2, 1e-12 );       // 1/2 w ramp
+    EXPECT_NEAR( spin.angle_at( 1.3 ), 0.05 * pi + 0.5 * pi * 1.0, 1e-12 ); // + w 1 s
+    EXPECT_NEAR( spin.angle_at( 100.0 ), 2 * pi, 1e-12 );                   // stopped
+    EXPECT_EQ( spin.angular_velocity_at( 100.0 ), 0.0 );
+    const M back = M::rotating( 1, pivot, -0.5 * pi );
+    EXPECT_NEAR( back.angle_at( 1.0 ), -0.5 * pi, 1e-12 ); // clockwise, never stops
+    // a quarter turn about +z maps the x offset onto y (about -z: onto -y)
+    const M quarter = M::rotating( 1, pivot, 0.5 * pi, 0.5 * pi, 0.0, 0.0, z );
+    const V x0 = pivot + make_vec<Dim, S>( 0.1, 0.0, 0.0 );
+    const V turned = quarter.position( x0, 1.0 ) - pivot;
+    EXPECT_NEAR( double( turned[0] ), 0.0, pfsph_test::tolerance<S>( 1e-14, 1e-7 ) );
+    EXPECT_NEAR( double( turned[1] ), 0.1, pfsph_test::tolerance<S>( 1e-14, 1e-7 ) );
+    const typename M::axis_type minus_z{ { 0, 0, -1 } };
+    const M clockwise = M::rotating( 1, pivot, 0.5 * pi, 0.5 * pi, 0.0, 0.0, minus_z );
+    EXPECT_NEAR( double( ( clockwise.position( x0, 1.0 ) - pivot )[1] ), -0.1,
+                 pfsph_test::tolerance<S>( 1e-14, 1e-7 ) );
+    // flap: 0.1 rad amplitude, 0.8 s period, amplitude ramped over 0.4 s
+    const M flap = M::rocking( 1, pivot, 0.1, 0.8, 0.05, 0.4 );
+    EXPECT_NEAR( flap.angle_at( 0.25 ), 0.5 * 0.1 * std::sin( 2 * pi * 0.2 / 0.8 ), 1e-12 );
+    std::vector<M> motions = { spin, back, flap };
+    if ( Dim == 3 )
+        motions.push_back( M::rocking( 1, pivot, 0.3, 0.5, 0.0, 0.0, tilted ) );
+    const V y0 = pivot + make_vec<Dim, S>( -0.05, 0.12, 0.07 );
+    for ( const M& m : motions )
+        for ( double t : { 0.07, 0.15, 0.25, 0.31, 0.6, 1.2 } )
+        {
+            const double e = 1e-5;
+            EXPECT_NEAR( ( m.angle_at( t + e ) - m.angle_at( t - e ) ) / ( 2 * e ),
+                         m.angular_velocity_at( t ), 1e-6 * m.max_speed( 1.0 ) );
+            const V x = m.position( x0, t ), y = m.position( y0, t );
+            const double tol = pfsph_test::tolerance<S>( 1e-12, 1e-6 );
+            EXPECT_NEAR( double( pfsph::norm( x - pivot ) ), double( pfsph::norm( x0 - pivot ) ),
+                         tol );
+            EXPECT_NEAR( double( pfsph::norm( x - y ) ), double( pfsph::norm( x0 - y0 ) ), tol );
+            if ( Dim == 3 && m.axis[0] == tilted[0] )
+            {
+                // a point on the axis stays where it is
+                const V on_axis = pivot + make_vec<Dim, S>( 0.1, 0.2, 0.2 );
+                EXPECT_NEAR( double( pfsph::norm( m.position( on_axis, t ) - on_axis ) ), 0.0,
+                             tol );
+            }
+            const V fd = ( m.position( x0, t + e ) - m.position( x0, t - e ) ) * S( 0.5 / e );
+            const V v = m.point_velocity( x0, t );
+            const double radius = double( pfsph::norm( x0 - pivot ) );
+            for ( int d = 0; d < Dim; ++d )
+                EXPECT_NEAR( double( fd[d] ), double( v[d] ),
+                             pfsph_test::tolerance<S>( 1e-6, 2e-2 ) * m.max_speed( radius ) )
+                    << "t " << t << " axis " << d;
+            EXPECT_LE( double( pfsph::norm( v ) ), m.max_speed( radius ) * ( 1 + 1e-6 ) );
+        }
+    auto lo = V::zero(), hi = lo;
+    spin.sweep( x0, lo, hi ); // the circle of radius 0.1 about the pivot, as a box
+    EXPECT_NEAR( double( lo[0] ), 0.0, 1e-7 );
+    EXPECT_NEAR( double( hi[1] ), -0.1, 1e-7 );
+}
+
+//! A paddle turning in a fluid beside a static floor: after steps every solid particle is at
+//! motion.position(x0, t) of its reference position and moves at point_velocity(x0, t)
+//! (static ones stay and have zero velocity), through the re-sorts of every step.
+TYPED_TEST( MotionTest, RotatedSolidsAreWhereTheMotionPutsThem )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    using M = Motion<TypeParam>;
+    const double dx = 0.01;
+    Layout<Dim, S> layout( dx );
+    int lo[3], hi[3];
+    bounds<Dim>( lo, hi, 0, 10, 0, 4, 0, 6 );
+    layout.fluid( lo, hi );
+    bounds<Dim>( lo, hi, -3, 13, -3, 7, -3, 0 );
+    layout.solid( lo, hi, 1 ); // floor
+    bounds<Dim>( lo, hi, 4, 6, 0, 4, 8, 14 );
+    layout.solid( lo, hi, 2 ); // paddle above the fluid, turning about its lower end
+    auto config = config_for<Dim, S>( dx, -0.03, 0.16 );
+    const auto pivot = make_vec<Dim, S>( 0.05, 0.02, 0.08 );
+    const typename M::axis_type axis{ { 0, Dim == 3 ? 1.0 : 0.0, 1 } };
+    config.solid_motions.push_back( M::rotating(
+        2, pivot, 4.0, 1.2, 0.01, 0.0, Dim == 3 ? axis : typename M::axis_type{ { 0, 0, 1 } } ) );
+    Solver<TypeParam> solver( config, phases );
+    solver.set_particles( layout.fluid_x, layout.fluid_v, layout.fluid_phase, layout.solid_x,
+                          layout.solid_phase );
+    while ( solver.time() < 0.2 )
+        ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+    const M& m = solver.config().solid_motions[0];
+    const double t = solver.time();
+    EXPECT_GT( m.angle_at( t ), 0.7 ); // it has turned a good part of its way (1.2 rad)
+    const auto xb = pfsph_test::host_copy( solver.solid().x );
+    const auto x0 = pfsph_test::host_copy( solver.solid().x0 );
+    const auto vb = pfsph_test::host_copy( solver.solid_velocity() );
+    const auto phase = pfsph_test::host_copy( solver.solid().phase );
+    ASSERT_EQ( int( x0.extent( 0 ) ), solver.solid().count );
+    // the reference positions are the initial ones, as a set
+    std::vector<std::vector<double>> initial, reference;
+    for ( std::size_t i = 0; i < layout.solid_x.size(); ++i )
+        initial.push_back( { double( layout.solid_x[i][0] ), double( layout.solid_x[i][Dim - 1] ),
+                             double( layout.solid_x[i][1] ) } );
+    int moving = 0;
+    const double tol = pfsph_test::tolerance<S>( 1e-12, 2e-6 );
+    for ( int b = 0; b < solver.solid().count; ++b )
+    {
+        reference.push_back(
+            { double( x0( b )[0] ), double( x0( b )[Dim - 1] ), double( x0( b )[1] ) } );
+        const bool turns = phase( b ) == 2;
+        moving += turns;
+        const auto want_x = turns ? m.position( x0( b ), t ) : x0( b );
+        const auto want_v = turns ? m.point_velocity( x0( b ), t ) : pfsph::Vec<Dim, S>::zero();
+        for ( int d = 0; d < Dim; ++d )
+        {
+            ASSERT_NEAR( double( xb( b )[d] ), double( want_x[d] ), tol ) << "solid " << b;
+            ASSERT_NEAR( double( vb( b )[d] ), double( want_v[d] ),
+                         pfsph_test::tolerance<S>( 1e-9, 1e-5 ) )
+                << "solid " << b;
+        }
+    }
+    std::sort( initial.begin(), initial.end() );
+    std::sort( reference.begin(), reference.end() );
+    EXPECT_EQ( initial, reference );
+    EXPECT_GT( moving, 0 );
+}
+
+//! Circular Couette flow (2D): fluid fills the annulus R1 < r < R2 between an inner cylinder
+//! turning at Omega (no-slip) and a static outer one. The steady azimuthal velocity is
+//! u(r) = A r + B / r, A = -Omega R1^2 / (R2^2 - R1^2), B = Omega R1^2 R2^2 / (R2^2 - R1^2).
+//! The walls are rings of particles (3 layers), so the effective walls lie half a spacing
+//! outside the last fluid ring.
+TYPED_TEST( MotionTest, TurningCylinderDrivesCouetteFlow )
+{
+    constexpr int Dim = TypeParam::dim;
+    if ( Dim != 2 )
+        GTEST_SKIP() << "2D case (an axial cylinder in 3D needs ends)";
+    using S = typename TypeParam::scalar_type;
+    using V = pfsph::Vec<Dim, S>;
+    const double pi = pfsph::pi<double>;
+    const int n1 = 16, n2 = 32; // R1 = n1 dx, R2 = n2 dx
+    const double dx = 0.01;
+    const double r1 = n1 * dx, r2 = n2 * dx, omega = 0.0625, nu = 1e-3; // U = 0.01 m/s, Re 1.6
+    Layout<Dim, S> layout( dx );
+    auto ring = [&]( double r, bool fluid, int phase ) {
+        const int count = static_cast<int>( std::lround( 2 * pi * r / dx ) );
+        for ( int k = 0; k < count; ++k )
+        {
+            const double a = 2 * pi * ( k + 0.5 * ( static_cast<int>( r / dx ) % 2 ) ) / count;
+            const V x = make_vec<Dim, S>( r * std::cos( a ), r * std::sin( a ) );
+            if ( fluid )
+            {
+                layout.fluid_x.push_back( x );
+                layout.fluid_v.push_back( V::zero() );
+                layout.fluid_phase.push_back( 0 );
+            }
+            else
+            {
+                layout.solid_x.push_back( x );
+                layout.solid_phase.push_back( phase );
+            }
+        }
+    };
+    for ( int k = 0; k < n2 - n1; ++k )
+        ring( r1 + ( k + 0.5 ) * dx, true, 0 );
+    for ( int k = 0; k < 3; ++k )
+    {
+        ring( r1 - ( k + 0.5 ) * dx, false, 2 ); // turning
+        ring( r2 + ( k + 0.5 ) * dx, false, 1 ); // static
+    }
+    auto config = config_for<Dim, S>( dx, -r2 - 4 * dx, r2 + 4 * dx );
+    config.gravity = V::zero();
+    config.viscosity = S( nu );
+    config.boundary_viscosity = S( nu );
+    config.dt_max = S( 1 ); // the viscous limit, 0.03 h^2 / nu = 12 ms, sets the step
+    config.solid_motions.push_back( Motion<TypeParam>::rotating( 2, V::zero(), omega ) );
+    Solver<TypeParam> solver( config, phases );
+    solver.set_particles( layout.fluid_x, layout.fluid_v, layout.fluid_phase, layout.solid_x,
+                          layout.solid_phase );
+    const double viscous_time = ( r2 - r1 ) * ( r2 - r1 ) / nu;
+    while ( solver.time() < 0.6 * viscous_time ) // the slowest mode then decays to 0.3 %
+        ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+    const auto x = pfsph_test::host_copy( solver.fluid().x );
+    const auto v = pfsph_test::host_copy( solver.fluid().v );
+    const int rings = n2 - n1;
+    std::vector<double> sum( rings, 0.0 ), radial( rings, 0.0 );
+    std::vector<int> count( rings, 0 );
+    for ( int i = 0; i < solver.fluid().count; ++i )
+    {
+        const double px = double( x( i )[0] ), py = double( x( i )[1] ), r = std::hypot( px, py );
+        const int k = static_cast<int>( std::floor( ( r - r1 ) / dx ) );
+        if ( k < 0 || k >= rings )
+            continue;
+        sum[k] += ( -py * double( v( i )[0] ) + px * double( v( i )[1] ) ) / r;
+        radial[k] += ( px * double( v( i )[0] ) + py * double( v( i )[1] ) ) / r;
+        ++count[k];
+    }
+    const double u_wall = omega * r1, a = -omega * r1 * r1 / ( r2 * r2 - r1 * r1 ),
+                 b = omega * r1 * r1 * r2 * r2 / ( r2 * r2 - r1 * r1 );
+    double worst = 0, worst_inner = 0, worst_radial = 0, l2 = 0;
+    for ( int k = 0; k < rings; ++k )
+    {
+        ASSERT_GT( count[k], 0 ) << "ring " << k;
+        const double r = r1 + ( k + 0.5 ) * dx, exact = a * r + b / r;
+        const double err = std::fabs( sum[k] / count[k] - exact ) / u_wall;
+        l2 += err * err;
+        ( k >= 2 && k < rings - 2 ? worst_inner : worst ) =
+            std::max( k >= 2 && k < rings - 2 ? worst_inner : worst, err );
+        worst_radial = std::max( worst_radial, std::fabs( radial[k] / count[k] ) / u_wall );
+    }
+    worst = std::max( worst, worst_inner );
+    l2 = std::sqrt( l2 / rings );
+    std::printf( "[couette] %d fluid, %d solid, t = %.2f viscous times: |u - u_exact| / U_wall "
+                 "rms %.4f, max %.4f (%.4f without the two rings at each wall), mean radial "
+                 "|u_r| / U max %.4f, removed %d\n",
+                 solver.fluid().count, solver.solid().count, solver.time() / viscous_time, l2,
+                 worst, worst_inner, worst_radial, solver.removed_total() );
+    // Measured (double and float): rms 0.048, max 0.088 at the turning wall, where the fluid
+    // lags (the wall particles inside the cylinder move slower than its surface); at dx / 2
+    // rms 0.032, max 0.054 (docs/SOLVER.md).
+    EXPECT_LT( l2, 0.07 );
+    EXPECT_LT( worst, 0.12 );
+    EXPECT_LT( worst_radial, 0.02 );
+    EXPECT_EQ( solver.removed_total(), 0 );
+}
+
 TYPED_TEST( MotionTest, InvalidMotionsAreRejectedByName )
 {
     constexpr int Dim = TypeParam::dim;
@@ -389,6 +624,19 @@ TYPED_TEST( MotionTest, InvalidMotionsAreRejectedByName )
                   "distance" );
     expect_error( [&] { with( M::oscillating( 2, axis<Dim, S>( 0, 0.1 ), 0.0 ) ).validate(); },
                   "period" );
+    const auto pivot = pfsph::Vec<Dim, S>::zero();
+    const typename M::axis_type none{ { 0, 0, 0 } }, along_x{ { 1, 0, 0 } };
+    expect_error( [&] { with( M::rotating( 2, pivot, 1.0, 0.0 ) ).validate(); }, "angle" );
+    expect_error( [&] { with( M::rocking( 2, pivot, -0.1, 1.0 ) ).validate(); }, "angle" );
+    expect_error( [&] { with( M::rocking( 2, pivot, 0.1, 0.0 ) ).validate(); }, "period" );
+    expect_error( [&] { with( M::rotating( 2, pivot, 1.0, 1.0, 0.0, 0.0, none ) ).validate(); },
+                  "axis" );
+    if ( Dim == 2 )
+        expect_error(
+            [&] { with( M::rotating( 2, pivot, 1.0, 1.0, 0.0, 0.0, along_x ) ).validate(); },
+            "axis must be along z in 2D" );
+    else
+        with( M::rotating( 2, pivot, 1.0, 1.0, 0.0, 0.0, along_x ) ).validate(); // fine in 3D
     expect_error(
         [&] {
             auto c = with( M::lifted( 2, axis<Dim, S>( 0, 1.0 ), 1.0 ) );

@@ -89,16 +89,24 @@ struct SolidParticles
     vector_view x;      //!< position
     scalar_view volume; //!< V_b = 1 / sum_k W(x_b - x_k) over solid neighbours
     index_view phase;   //!< phase id
+    //! initial position, the reference of a prescribed motion (allocated only on request:
+    //! with_reference; empty otherwise)
+    vector_view x0;
 
     SolidParticles() = default;
-    explicit SolidParticles( int n, const std::string& label = "solid" ) { allocate( n, label ); }
+    explicit SolidParticles( int n, const std::string& label = "solid",
+                             bool with_reference = false )
+    {
+        allocate( n, label, with_reference );
+    }
 
-    void allocate( int n, const std::string& label = "solid" )
+    void allocate( int n, const std::string& label = "solid", bool with_reference = false )
     {
         count = n;
         x = vector_view( label + "::x", n );
         volume = scalar_view( label + "::volume", n );
         phase = index_view( label + "::phase", n );
+        x0 = vector_view( label + "::x0", with_reference ? n : 0 );
     }
 
     template <class ExecutionSpace, class PermView>
@@ -111,6 +119,10 @@ struct SolidParticles
         auto dx = dst.x;
         auto dv = dst.volume;
         auto dp = dst.phase;
+        // the reference positions travel along where both ends hold them
+        const bool reference = src.x0.extent( 0 ) > 0 && dst.x0.extent( 0 ) > 0;
+        auto s0 = src.x0;
+        auto d0 = dst.x0;
         Kokkos::parallel_for(
             "pfsph::SolidParticles::gather", Kokkos::RangePolicy<ExecutionSpace>( space, 0, n ),
             KOKKOS_LAMBDA( const int i ) {
@@ -118,6 +130,8 @@ struct SolidParticles
                 dx( i ) = sx( k );
                 dv( i ) = sv( k );
                 dp( i ) = sp( k );
+                if ( reference )
+                    d0( i ) = s0( k );
             } );
     }
 };

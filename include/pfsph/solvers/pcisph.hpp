@@ -85,6 +85,9 @@ class PcisphSolver
     using index_view = typename fluid_type::index_view;
     using matrix_view = Kokkos::View<mat_type*, Kokkos::LayoutRight, memory_space>;
     using table_view = Kokkos::View<Scalar**, Kokkos::LayoutRight, memory_space>;
+    using motion_type = SolidMotion<Dim, Scalar>;
+    using pose_type = RigidPose<Dim, Scalar>;
+    using pose_view = Kokkos::View<pose_type*, Kokkos::LayoutRight, memory_space>;
     //! A value per near neighbour, beside the rows and in their layout.
     using gradient_table =
         Kokkos::View<vec_type**, typename execution_space::array_layout, memory_space>;
@@ -127,8 +130,8 @@ class PcisphSolver
         table_view fluid_coupling; //!< c_ab rho0_b V0: c_ij m_j of a fluid neighbour
         table_view solid_coupling; //!< c_aw rho0_a: times V_b gives c_ib m_b of a solid one
         vector_view normal;        //!< Akinci's n_i (surface_area_minimisation; empty otherwise)
-        //! Velocity of each solid phase (PcisphConfig::solid_motions; zero for static phases):
-        //! read by the viscous wall term when `moving_solids`.
+        //! Velocity of each solid particle (PcisphConfig::solid_motions; zero for static
+        //! phases): read by the viscous wall term when `moving_solids`.
         bool moving_solids = false;
         vector_view solid_velocity;
 
@@ -328,18 +331,31 @@ class PcisphSolver
                                              std::to_string( solid_phase[i] ) +
                                              ", which is not a solid phase" );
 
-        // The grid covers the domain and every solid particle, moving ones along their path
-        // where it ends.
-        std::vector<vec_type> path_lo( np, vec_type::zero() ), path_hi( np, vec_type::zero() );
-        for ( const auto& m : _config.solid_motions )
-            m.extent( path_lo[m.phase], path_hi[m.phase] );
+        // The grid covers the domain and every solid particle, moving ones wherever their
+        // motion takes them (to the end of a finite path, within a rotation's circle).
+        std::vector<int> motion_of( np, -1 );
+        for ( std::size_t k = 0; k < _config.solid_motions.size(); ++k )
+            motion_of[_config.solid_motions[k].phase] = static_cast<int>( k );
+        _motion_radius.assign( _config.solid_motions.size(), 0.0 );
         vec_type lo = _config.domain_lo, hi = _config.domain_hi;
         for ( int i = 0; i < ns; ++i )
+        {
+            vec_type a = solid_x[i], b = solid_x[i];
+            const int k = motion_of[solid_phase[i]];
+            if ( k >= 0 )
+            {
+                const motion_type& m = _config.solid_motions[k];
+                m.sweep( solid_x[i], a, b );
+                if ( m.rotates() )
+                    _motion_radius[k] =
+                        std::max( _motion_radius[k], double( norm( solid_x[i] - m.pivot ) ) );
+            }
             for ( int d = 0; d < Dim; ++d )
             {
-                lo[d] = pfsph::min( lo[d], solid_x[i][d] + path_lo[solid_phase[i]][d] );
-                hi[d] = pfsph::max( hi[d], solid_x[i][d] + path_hi[solid_phase[i]][d] );
+                lo[d] = pfsph::min( lo[d], a[d] );
+                hi[d] = pfsph::max( hi[d], b[d] );
             }
+        }
         // Fluid outside [domain_lo, domain_hi] is removed; solids may lie outside it.
         const int reach = _config.grid_reach;
         _grid = GridGeometry<Dim, Scalar>::make( lo, hi, _H, _config.domain_lo, _config.domain_hi,
@@ -378,7 +394,8 @@ class PcisphSolver
             Kokkos::deep_copy( unsorted.x, x );
             Kokkos::deep_copy( unsorted.phase, ph );
         }
-        _solid = solid_type( ns, "pfsph::solid" );
+        const bool moving = !_config.solid_motions.empty();
+        _solid = solid_type( ns, "pfsph::solid", moving );
         if ( _config.boundary_pressure == BoundaryPressure::extrapolated )
         {
             _pb_sum = scalar_view( "pfsph::PcisphSolver::pb_sum", ns );
@@ -388,13 +405,13 @@ class PcisphSolver
         _solid_bins.bin( _space, unsorted.x, ns );
         solid_type::gather( _space, unsorted, _solid, _solid_bins.permutation(), ns );
         compute_solid_volumes();
-        if ( !_config.solid_motions.empty() )
+        if ( moving )
         {
-            _solid_buffer = solid_type( ns, "pfsph::solid_buffer" );
-            _solid_velocity = vector_view( "pfsph::PcisphSolver::solid_velocity", np );
-            _solid_shift = vector_view( "pfsph::PcisphSolver::solid_shift", np );
-            _solid_velocity_host = Kokkos::create_mirror_view( _solid_velocity );
-            _solid_shift_host = Kokkos::create_mirror_view( _solid_shift );
+            Kokkos::deep_copy( _space, _solid.x0, _solid.x );
+            _solid_buffer = solid_type( ns, "pfsph::solid_buffer", true );
+            _solid_velocity = vector_view( "pfsph::PcisphSolver::solid_velocity", ns );
+            _poses = pose_view( "pfsph::PcisphSolver::poses", np );
+            _poses_host = Kokkos::create_mirror_view( _poses );
         }
 
         _time = 0;
@@ -555,8 +572,9 @@ class PcisphSolver
     {
         Scalar dt = _config.dt_max;
         Scalar speed = _max_speed;
-        for ( const auto& m : _config.solid_motions )
-            speed = pfsph::max( speed, Scalar( m.max_speed() ) );
+        for ( std::size_t k = 0; k < _config.solid_motions.size(); ++k )
+            speed = pfsph::max( speed,
+                                Scalar( _config.solid_motions[k].max_speed( _motion_radius[k] ) ) );
         if ( speed > Scalar( 0 ) )
             dt = pfsph::min( dt, _config.cfl * _config.spacing / speed );
         // The free-fall speed over the fluid's height, sqrt(2 |g| H): a resting tank has no
@@ -597,44 +615,58 @@ class PcisphSolver
                             pfsph::max( n, have_n ), pfsph::max( columns + columns / 8, have_c ) );
     }
 
-    //! Moves the solid phases of PcisphConfig::solid_motions from time() to time() + dt (every
-    //! particle of a phase by s(t + dt) - s(t)), sorts the solids by cell again and, with
-    //! SolidVolume::akinci, recomputes their volumes; sets the phases' velocities s'(t + dt).
-    //! The step then sees the solids where they are at its end, as the predicted fluid.
+    //! Moves the solid phases of PcisphConfig::solid_motions from time() to time() + dt (each
+    //! particle to where its motion puts it, from its initial position), sorts the solids by
+    //! cell again and, with SolidVolume::akinci, recomputes their volumes; sets every solid
+    //! particle's velocity at time() + dt. The step then sees the solids where they are at its
+    //! end, as the predicted fluid.
     void move_solids( Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::move_solids" );
         const double t0 = _time, t1 = _time + double( dt );
         bool moved = false;
         for ( std::size_t a = 0; a < _phases.size(); ++a )
-        {
-            _solid_shift_host( a ) = vec_type::zero();
-            _solid_velocity_host( a ) = vec_type::zero();
-        }
+            _poses_host( a ) = pose_type::at_rest();
         for ( const auto& m : _config.solid_motions )
         {
-            const vec_type shift = m.displacement( t1 ) - m.displacement( t0 );
-            _solid_shift_host( m.phase ) = shift;
-            _solid_velocity_host( m.phase ) = m.velocity_at( t1 );
-            moved = moved || squared_norm( shift ) > Scalar( 0 );
+            _poses_host( m.phase ) = m.pose( t1 );
+            moved = moved || squared_norm( m.displacement( t1 ) - m.displacement( t0 ) ) > 0 ||
+                    m.angle_at( t1 ) != m.angle_at( t0 );
         }
-        Kokkos::deep_copy( _solid_velocity, _solid_velocity_host );
-        if ( !moved || _solid.count == 0 )
+        Kokkos::deep_copy( _poses, _poses_host );
+        if ( _solid.count == 0 )
             return;
-        Kokkos::deep_copy( _solid_shift, _solid_shift_host );
+        auto poses = _poses;
+        const int ns = _solid.count;
+        if ( moved )
+        {
+            auto xb = _solid.x;
+            auto x0 = _solid.x0;
+            auto phase = _solid.phase;
+            Kokkos::parallel_for(
+                "pfsph::PcisphSolver::move_solids",
+                Kokkos::RangePolicy<execution_space>( _space, 0, ns ),
+                KOKKOS_LAMBDA( const int b ) {
+                    const pose_type& q = poses( phase( b ) );
+                    if ( q.moving )
+                        xb( b ) = q.offset + q.rotation * x0( b );
+                } );
+            _solid_bins.bin( _space, _solid.x, ns );
+            solid_type::gather( _space, _solid, _solid_buffer, _solid_bins.permutation(), ns );
+            std::swap( _solid, _solid_buffer );
+            if ( _config.solid_volume == SolidVolume::akinci )
+                compute_solid_volumes();
+        }
         auto xb = _solid.x;
         auto phase = _solid.phase;
-        auto shift = _solid_shift;
+        auto vb = _solid_velocity;
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::move_solids",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
-            KOKKOS_LAMBDA( const int b ) { xb( b ) += shift( phase( b ) ); } );
-        const int ns = _solid.count;
-        _solid_bins.bin( _space, _solid.x, ns );
-        solid_type::gather( _space, _solid, _solid_buffer, _solid_bins.permutation(), ns );
-        std::swap( _solid, _solid_buffer );
-        if ( _config.solid_volume == SolidVolume::akinci )
-            compute_solid_volumes();
+            "pfsph::PcisphSolver::solid_velocity",
+            Kokkos::RangePolicy<execution_space>( _space, 0, ns ), KOKKOS_LAMBDA( const int b ) {
+                const pose_type& q = poses( phase( b ) );
+                vb( b ) =
+                    q.moving ? q.velocity + q.spin * ( xb( b ) - q.centre ) : vec_type::zero();
+            } );
     }
 
     //! Sorts the fluid by cell, drops particles that left the domain, rebuilds neighbour rows.
@@ -769,8 +801,7 @@ class PcisphSolver
                     }
                     if ( visc_b > Scalar( 0 ) )
                     {
-                        const vec_type vib =
-                            c.moving_solids ? vi - c.solid_velocity( c.phase_b( b ) ) : vi;
+                        const vec_type vib = c.moving_solids ? vi - c.solid_velocity( b ) : vi;
                         a += g * ( visc_b * c.vb( b ) * dot( vib, d ) / ( r * r + eps ) );
                     }
                 } );
@@ -1081,6 +1112,8 @@ class PcisphSolver
     const CoefficientMatrix& coefficients() const { return _coefficients; }
     const fluid_type& fluid() const { return _fluid; }
     const solid_type& solid() const { return _solid; }
+    //! Each solid particle's velocity (in solid()'s order) with solid_motions; empty otherwise.
+    const vector_view& solid_velocity() const { return _solid_velocity; }
     const rows_type& fluid_rows() const { return _fluid_rows; }
     const rows_type& solid_rows() const { return _solid_rows; }
     const vector_view& interaction_acceleration() const { return _a_int; }
@@ -1477,8 +1510,11 @@ class PcisphSolver
     fluid_type _fluid, _fluid_buffer;
     solid_type _solid;
     solid_type _solid_buffer; //!< the re-sort's target (solid_motions; empty otherwise)
-    vector_view _solid_velocity, _solid_shift; //!< per phase (solid_motions; empty otherwise)
-    typename vector_view::HostMirror _solid_velocity_host, _solid_shift_host;
+    //! solid_motions (empty otherwise): each solid particle's velocity, each phase's pose
+    vector_view _solid_velocity;
+    pose_view _poses;
+    typename pose_view::HostMirror _poses_host;
+    std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
     rows_type _fluid_rows, _solid_rows;
     gradient_table _fluid_grad, _solid_grad;
     vector_view _x_pred, _a_other, _a_int;

@@ -1,10 +1,13 @@
 #pragma once
 //! \file solid_motion.hpp
-//! Prescribed (kinematic) motion of a solid phase: every particle of the phase translates by
-//! the same displacement s(t), whatever the fluid does. A gate lifted out of a dam-break tank,
-//! a piston wave maker, a plate dragged under a fluid layer. The fluid sees the moving
-//! particles' positions (density, pressure, pair forces) and their velocity s'(t) (the
-//! viscous wall term, so a no-slip wall drags the fluid along).
+//! Prescribed (kinematic) rigid motion of a solid phase, whatever the fluid does: a particle
+//! that starts at x0 is at x(t) = p + s(t) + R(t) (x0 - p), with a translation s(t) and a
+//! rotation R(t) by the angle theta(t) about an axis through the pivot p. A motion either
+//! translates (a gate lifted out of a dam-break tank, a piston wave maker, a plate dragged
+//! under a fluid layer) or rotates (a spinning cylinder or paddle, a flap wave maker rocking
+//! about its hinge). The fluid sees the moving particles' positions (density, pressure, pair
+//! forces) and their velocities s'(t) + theta'(t) K (x - p - s(t)) (the viscous wall term, so a
+//! no-slip wall drags the fluid along); K is the cross-product matrix of the unit axis.
 
 #include <pfsph/core/compat.hpp>
 #include <pfsph/core/vec.hpp>
@@ -17,32 +20,69 @@
 namespace pfsph
 {
 
+//! A solid phase's place and velocity field at one time, for kernels: a particle that started
+//! at x0 is at offset + rotation x0 and moves at velocity + spin (x - centre).
+template <int Dim, class Scalar>
+struct RigidPose
+{
+    Mat<Dim, Scalar> rotation, spin;
+    Vec<Dim, Scalar> offset, centre, velocity;
+    int moving; //!< 0: a static phase (the rest is unused)
+
+    static RigidPose at_rest()
+    {
+        RigidPose p;
+        p.rotation = Mat<Dim, Scalar>::identity();
+        p.spin = Mat<Dim, Scalar>::zero();
+        p.offset = p.centre = p.velocity = Vec<Dim, Scalar>::zero();
+        p.moving = 0;
+        return p;
+    }
+};
+
 //! \tparam Dim spatial dimension \tparam Scalar float or double
 template <int Dim, class Scalar>
 struct SolidMotion
 {
     using vec_type = Vec<Dim, Scalar>;
+    using mat_type = Mat<Dim, Scalar>;
+    using axis_type = Vec<3, double>;
 
     enum class Kind
     {
-        //! from rest at `start`, constant acceleration for `ramp` seconds up to `velocity`,
-        //! then constant velocity until it has travelled `distance` (then at rest)
+        //! translation from rest at `start`, constant acceleration for `ramp` seconds up to
+        //! `velocity`, then constant velocity until it has travelled `distance` (then at rest)
         linear,
-        //! s(t) = r(t) amplitude sin(2 pi (t - start) / period) for t > start, r growing
-        //! linearly from 0 to 1 over `ramp` seconds (1 at once when ramp = 0)
-        oscillation
+        //! translation s(t) = r(t) amplitude sin(2 pi (t - start) / period) for t > start, r
+        //! growing linearly from 0 to 1 over `ramp` seconds (1 at once when ramp = 0)
+        oscillation,
+        //! rotation about the axis through `pivot`: from rest at `start`, constant angular
+        //! acceleration for `ramp` seconds up to `angular_velocity`, then steady until it has
+        //! turned by `angle` (then at rest)
+        rotation,
+        //! rotation theta(t) = r(t) angle sin(2 pi (t - start) / period) about the axis through
+        //! `pivot` (a flap wave maker hinged at `pivot`), r as for `oscillation`
+        rocking
     };
 
     int phase = -1; //!< the solid phase that moves (index into the solver's phase table)
     Kind kind = Kind::linear;
     double start = 0;                     //!< s
     vec_type velocity = vec_type::zero(); //!< linear: final velocity, m/s
-    double ramp = 0; //!< seconds to reach `velocity` (linear) or `amplitude` (oscillation)
+    //! seconds to reach `velocity` / `angular_velocity` or the full amplitude / angle
+    double ramp = 0;
     //! linear: m travelled before it stops; infinite: never (particles that leave the
     //! neighbour grid then drop out of the search; a finite distance makes the grid cover it)
     double distance = std::numeric_limits<double>::infinity();
     vec_type amplitude = vec_type::zero(); //!< oscillation, m
-    double period = 1;                     //!< oscillation, s
+    double period = 1;                     //!< oscillation and rocking, s
+    vec_type pivot = vec_type::zero();     //!< rotation and rocking: a point of the axis, m
+    //! rotation and rocking: the axis (right-hand rule; need not be unit length). In 2D the
+    //! motion turns the x-y plane and the axis is +z (counter-clockwise) or -z.
+    axis_type axis{ { 0, 0, 1 } };
+    double angular_velocity = 0; //!< rotation: final angular velocity about `axis`, rad/s
+    //! rotation: radians turned before it stops (infinite: never); rocking: amplitude, rad
+    double angle = std::numeric_limits<double>::infinity();
 
     static SolidMotion lifted( int phase, const vec_type& velocity, double distance,
                                double ramp = 0, double start = 0 )
@@ -70,6 +110,42 @@ struct SolidMotion
         return m;
     }
 
+    static SolidMotion rotating( int phase, const vec_type& pivot, double angular_velocity,
+                                 double angle = std::numeric_limits<double>::infinity(),
+                                 double ramp = 0, double start = 0,
+                                 const axis_type& axis = axis_type{ { 0, 0, 1 } } )
+    {
+        SolidMotion m;
+        m.phase = phase;
+        m.kind = Kind::rotation;
+        m.pivot = pivot;
+        m.angular_velocity = angular_velocity;
+        m.angle = angle;
+        m.ramp = ramp;
+        m.start = start;
+        m.axis = axis;
+        return m;
+    }
+
+    static SolidMotion rocking( int phase, const vec_type& pivot, double angle, double period,
+                                double start = 0, double ramp = 0,
+                                const axis_type& axis = axis_type{ { 0, 0, 1 } } )
+    {
+        SolidMotion m;
+        m.phase = phase;
+        m.kind = Kind::rocking;
+        m.pivot = pivot;
+        m.angle = angle;
+        m.period = period;
+        m.start = start;
+        m.ramp = ramp;
+        m.axis = axis;
+        return m;
+    }
+
+    //! True for the kinds that rotate (rotation, rocking).
+    bool rotates() const { return kind == Kind::rotation || kind == Kind::rocking; }
+
     //! Throws std::invalid_argument naming the first invalid parameter.
     void validate() const
     {
@@ -81,101 +157,226 @@ struct SolidMotion
             fail( "start must be finite" );
         for ( int d = 0; d < Dim; ++d )
             if ( !std::isfinite( double( velocity[d] ) ) ||
-                 !std::isfinite( double( amplitude[d] ) ) )
-                fail( "velocity and amplitude must be finite" );
+                 !std::isfinite( double( amplitude[d] ) ) || !std::isfinite( double( pivot[d] ) ) )
+                fail( "velocity, amplitude and pivot must be finite" );
         if ( !( ramp >= 0 ) || !std::isfinite( ramp ) )
             fail( "ramp must be a finite number of seconds >= 0" );
-        if ( kind == Kind::linear )
-        {
-            if ( !( distance > 0 ) )
-                fail( "distance must be > 0 (infinite: no stop)" );
-        }
-        else if ( !( period > 0 ) || !std::isfinite( period ) )
+        if ( kind == Kind::linear && !( distance > 0 ) )
+            fail( "distance must be > 0 (infinite: no stop)" );
+        if ( ( kind == Kind::oscillation || kind == Kind::rocking ) &&
+             ( !( period > 0 ) || !std::isfinite( period ) ) )
             fail( "period must be a positive number of seconds" );
+        if ( !rotates() )
+            return;
+        const double n = axis_length();
+        if ( !( n > 0 ) || !std::isfinite( n ) )
+            fail( "axis must be a finite, non-zero vector" );
+        if ( Dim == 2 && ( axis[0] != 0 || axis[1] != 0 ) )
+            fail( "axis must be along z in 2D (+z counter-clockwise, -z clockwise)" );
+        if ( kind == Kind::rotation )
+        {
+            if ( !std::isfinite( angular_velocity ) )
+                fail( "angular_velocity must be finite" );
+            if ( !( angle > 0 ) )
+                fail( "angle must be > 0 radians (infinite: no stop)" );
+        }
+        else if ( !( angle >= 0 ) || !std::isfinite( angle ) )
+            fail( "angle (the rocking amplitude) must be a finite number of radians >= 0" );
     }
 
-    //! Speed along the path (linear) at time `t`, m/s (not a vector: see velocity_at).
-    double speed( double t ) const
-    {
-        const double tau = t - start;
-        const double v = double( norm( velocity ) );
-        if ( tau <= 0 || v == 0 || travelled( tau ) >= distance )
-            return 0;
-        return ramp > 0 && tau < ramp ? v * tau / ramp : v;
-    }
-
-    //! s(t): displacement from the initial positions.
+    //! s(t): the translation (zero for the rotating kinds).
     vec_type displacement( double t ) const
     {
-        const double tau = t - start;
-        if ( tau <= 0 )
-            return vec_type::zero();
         if ( kind == Kind::oscillation )
-            return amplitude * Scalar( envelope( tau ) * std::sin( omega() * tau ) );
-        const double v = double( norm( velocity ) );
-        if ( v == 0 )
+            return amplitude * Scalar( sine( t ).value );
+        if ( kind != Kind::linear )
             return vec_type::zero();
-        const double s = std::fmin( travelled( tau ), distance );
-        return velocity * Scalar( s / v );
+        const double v = double( norm( velocity ) );
+        return v == 0 ? vec_type::zero() : velocity * Scalar( path( t, v, distance ).value / v );
     }
 
     //! s'(t)
     vec_type velocity_at( double t ) const
     {
-        const double tau = t - start;
-        if ( tau <= 0 )
-            return vec_type::zero();
         if ( kind == Kind::oscillation )
-        {
-            const double growth = ramp > 0 && tau < ramp ? 1 / ramp : 0;
-            return amplitude * Scalar( envelope( tau ) * omega() * std::cos( omega() * tau ) +
-                                       growth * std::sin( omega() * tau ) );
-        }
+            return amplitude * Scalar( sine( t ).rate );
+        if ( kind != Kind::linear )
+            return vec_type::zero();
         const double v = double( norm( velocity ) );
-        return v == 0 ? vec_type::zero() : velocity * Scalar( speed( t ) / v );
+        return v == 0 ? vec_type::zero() : velocity * Scalar( path( t, v, distance ).rate / v );
     }
 
-    //! An upper bound of |s'(t)| over all t (the largest value for ramp = 0).
-    double max_speed() const
+    //! theta(t), rad about `axis` (zero for the translating kinds).
+    double angle_at( double t ) const
     {
-        if ( kind == Kind::linear )
-            return double( norm( velocity ) );
-        return double( norm( amplitude ) ) * ( omega() + ( ramp > 0 ? 1 / ramp : 0 ) );
+        if ( kind == Kind::rocking )
+            return angle * sine( t ).value;
+        if ( kind != Kind::rotation )
+            return 0;
+        return std::copysign( path( t, std::fabs( angular_velocity ), angle ).value,
+                              angular_velocity );
     }
 
-    //! Componentwise bounds of s(t) over all t (lo <= 0 <= hi); zero for a linear motion that
-    //! never stops (its path has no end to cover).
-    void extent( vec_type& lo, vec_type& hi ) const
+    //! theta'(t), rad/s
+    double angular_velocity_at( double t ) const
     {
+        if ( kind == Kind::rocking )
+            return angle * sine( t ).rate;
+        if ( kind != Kind::rotation )
+            return 0;
+        return std::copysign( path( t, std::fabs( angular_velocity ), angle ).rate,
+                              angular_velocity );
+    }
+
+    //! R(t) = I + sin(theta) K + (1 - cos(theta)) K^2 (Rodrigues; the identity when the
+    //! motion translates), evaluated in double.
+    mat_type rotation_at( double t ) const
+    {
+        const double theta = angle_at( t );
+        return combine( 1, std::sin( theta ), 1 - std::cos( theta ) );
+    }
+
+    //! theta'(t) K: the velocity of a point is s'(t) + theta'(t) K (x - p - s(t)).
+    mat_type spin_at( double t ) const { return combine( 0, angular_velocity_at( t ), 0 ); }
+
+    //! Where the particle that started at x0 is at time t.
+    vec_type position( const vec_type& x0, double t ) const
+    {
+        return pivot + displacement( t ) + rotation_at( t ) * ( x0 - pivot );
+    }
+
+    //! The velocity at time t of the particle that started at x0.
+    vec_type point_velocity( const vec_type& x0, double t ) const
+    {
+        return velocity_at( t ) + spin_at( t ) * ( rotation_at( t ) * ( x0 - pivot ) );
+    }
+
+    //! The pose at time t (offset p + s(t) - R(t) p, centre p + s(t); translations have p = 0
+    //! and R = I, so their particles move by exactly s(t)).
+    RigidPose<Dim, Scalar> pose( double t ) const
+    {
+        RigidPose<Dim, Scalar> q;
+        q.rotation = rotation_at( t );
+        q.spin = spin_at( t );
+        q.centre = pivot + displacement( t );
+        q.offset = q.centre - q.rotation * pivot;
+        q.velocity = velocity_at( t );
+        q.moving = 1;
+        return q;
+    }
+
+    //! An upper bound over all t of the speed of a particle within `radius` of the pivot
+    //! (the largest value for ramp = 0; the translating kinds ignore `radius`).
+    double max_speed( double radius = 0 ) const
+    {
+        const double growth = ramp > 0 ? 1 / ramp : 0;
+        switch ( kind )
+        {
+            case Kind::linear:
+                return double( norm( velocity ) );
+            case Kind::oscillation:
+                return double( norm( amplitude ) ) * ( omega() + growth );
+            case Kind::rotation:
+                return std::fabs( angular_velocity ) * radius;
+            case Kind::rocking:
+            default:
+                return angle * ( omega() + growth ) * radius;
+        }
+    }
+
+    //! Componentwise bounds lo <= x(t) <= hi over all t of the particle that started at x0:
+    //! along the path of a translation (its start only for a linear motion that never stops,
+    //! whose path has no end to cover), the ball about the pivot that a rotation stays in.
+    void sweep( const vec_type& x0, vec_type& lo, vec_type& hi ) const
+    {
+        if ( rotates() )
+        {
+            const Scalar r = norm( x0 - pivot );
+            for ( int d = 0; d < Dim; ++d )
+            {
+                lo[d] = pivot[d] - r;
+                hi[d] = pivot[d] + r;
+            }
+            return;
+        }
         const double v = double( norm( velocity ) );
         for ( int d = 0; d < Dim; ++d )
         {
+            double reach = 0;
             if ( kind == Kind::oscillation )
-            {
-                hi[d] = Scalar( std::fabs( double( amplitude[d] ) ) );
-                lo[d] = -hi[d];
-                continue;
-            }
-            const double reach =
-                v > 0 && std::isfinite( distance ) ? double( velocity[d] ) / v * distance : 0.0;
-            lo[d] = Scalar( std::fmin( reach, 0.0 ) );
-            hi[d] = Scalar( std::fmax( reach, 0.0 ) );
+                reach = std::fabs( double( amplitude[d] ) );
+            else if ( v > 0 && std::isfinite( distance ) )
+                reach = double( velocity[d] ) / v * distance;
+            const double a = kind == Kind::oscillation ? -reach : std::fmin( reach, 0.0 );
+            const double b = kind == Kind::oscillation ? reach : std::fmax( reach, 0.0 );
+            lo[d] = x0[d] + Scalar( a );
+            hi[d] = x0[d] + Scalar( b );
         }
     }
 
   private:
-    //! The oscillation's amplitude factor r(tau) in [0, 1].
-    double envelope( double tau ) const { return ramp > 0 && tau < ramp ? tau / ramp : 1; }
+    //! A scalar coordinate of the motion and its time derivative.
+    struct Profile
+    {
+        double value, rate;
+    };
 
     double omega() const { return 2 * pi<double> / period; }
 
-    //! Path length after `tau` > 0 seconds without the stop.
-    double travelled( double tau ) const
+    double axis_length() const
     {
-        const double v = double( norm( velocity ) );
-        if ( ramp > 0 && tau < ramp )
-            return 0.5 * v * tau * tau / ramp;
-        return v * ( tau - 0.5 * ramp );
+        return std::sqrt( axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2] );
+    }
+
+    //! From rest at `start`, a ramp of `ramp` s up to `rate`, then steady until `stop`.
+    Profile path( double t, double rate, double stop ) const
+    {
+        const double tau = t - start;
+        if ( tau <= 0 || rate == 0 )
+            return { 0, 0 };
+        const bool ramping = ramp > 0 && tau < ramp;
+        const double done = ramping ? 0.5 * rate * tau * tau / ramp : rate * ( tau - 0.5 * ramp );
+        if ( done >= stop )
+            return { stop, 0 };
+        return { done, ramping ? rate * tau / ramp : rate };
+    }
+
+    //! r(tau) sin(omega tau), the envelope r growing from 0 to 1 over `ramp` s.
+    Profile sine( double t ) const
+    {
+        const double tau = t - start;
+        if ( tau <= 0 )
+            return { 0, 0 };
+        const bool ramping = ramp > 0 && tau < ramp;
+        const double r = ramping ? tau / ramp : 1, growth = ramping ? 1 / ramp : 0;
+        const double s = std::sin( omega() * tau ), c = std::cos( omega() * tau );
+        return { r * s, r * omega() * c + growth * s };
+    }
+
+    //! a I + b K + c K^2 in double, then rounded to Scalar; K = 0 for the translating kinds.
+    mat_type combine( double a, double b, double c ) const
+    {
+        double k[3][3] = {};
+        if ( rotates() )
+        {
+            const double n = axis_length();
+            const double x = axis[0] / n, y = axis[1] / n, z = axis[2] / n;
+            const double kk[3][3] = { { 0, -z, y }, { z, 0, -x }, { -y, x, 0 } };
+            for ( int r = 0; r < 3; ++r )
+                for ( int col = 0; col < 3; ++col )
+                    k[r][col] = kk[r][col];
+        }
+        // In 2D the plane's block of K (x, y) is all there is: K^2 = -I there.
+        mat_type m = mat_type::zero();
+        for ( int r = 0; r < Dim; ++r )
+            for ( int col = 0; col < Dim; ++col )
+            {
+                double k2 = 0;
+                for ( int j = 0; j < Dim; ++j )
+                    k2 += k[r][j] * k[j][col];
+                m( r, col ) = Scalar( ( r == col ? a : 0.0 ) + b * k[r][col] + c * k2 );
+            }
+        return m;
     }
 };
 
