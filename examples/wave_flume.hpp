@@ -1,12 +1,14 @@
 #pragma once
 //! \file wave_flume.hpp
-//! A 2D wave flume with a piston wave maker (a solid phase oscillating along x,
-//! pfsph::SolidMotion): still water of depth h, the piston at x = 0 with stroke S = 2 A and
-//! period T, a wall at the far end. The surface elevation at probes is compared with linear
-//! wave-maker theory (Biesel 1951; Dean & Dalrymple, "Water wave mechanics for engineers and
-//! scientists", section 6.3): a piston gives waves of height H = S 2 (cosh 2kh - 1) /
-//! (sinh 2kh + 2kh), k from the dispersion relation omega^2 = g k tanh(kh). Used by
-//! examples/2d/wave_maker.cpp and tests/test_validation.cpp. Not part of the library.
+//! A 2D wave flume with a piston or a flap wave maker (a solid phase oscillating along x or
+//! rocking about a hinge on the floor, pfsph::SolidMotion): still water of depth h, the paddle
+//! at x = 0 with stroke S = 2 A at the still-water level and period T, a wall at the far end.
+//! The surface elevation at probes is compared with linear wave-maker theory (Biesel 1951;
+//! Dean & Dalrymple, "Water wave mechanics for engineers and scientists", section 6.3): a
+//! piston gives waves of height H = S 2 (cosh 2kh - 1) / (sinh 2kh + 2kh), a flap hinged at
+//! the floor H = S 4 (sinh kh / kh) (kh sinh kh - cosh kh + 1) / (sinh 2kh + 2kh), k from the
+//! dispersion relation omega^2 = g k tanh(kh). Used by examples/2d/wave_maker.cpp and
+//! tests/test_validation.cpp. Not part of the library.
 
 #include <pfsph/solvers/pcisph.hpp>
 
@@ -24,7 +26,8 @@ struct Parameters
 {
     double depth = 0.2;      //!< h, m
     double period = 1.0;     //!< T, s
-    double amplitude = 0.02; //!< A = S / 2, m
+    double amplitude = 0.02; //!< A = S / 2 (at the still-water level), m
+    bool flap = false;       //!< a flap hinged at the floor instead of a piston
     double ramp = 2.0;       //!< s over which the piston's amplitude grows from 0 to A
     double spacing = 0.01;   //!< dx, m
     double length = 4.0;     //!< still-water length from the piston to the far wall, m
@@ -62,6 +65,14 @@ inline double piston_height_ratio( double k, double depth )
     return 2 * ( std::cosh( kh2 ) - 1 ) / ( std::sinh( kh2 ) + kh2 );
 }
 
+//! Biesel's transfer function H / S of a flap hinged at the floor.
+inline double flap_height_ratio( double k, double depth )
+{
+    const double kh = k * depth;
+    return 4 * ( std::sinh( kh ) / kh ) * ( kh * std::sinh( kh ) - std::cosh( kh ) + 1 ) /
+           ( std::sinh( 2 * kh ) + 2 * kh );
+}
+
 struct Result
 {
     double k = 0;                   //!< wavenumber of linear theory, 1/m
@@ -84,8 +95,10 @@ Result run( const Parameters& p )
     const int nx = static_cast<int>( std::lround( p.length / dx ) );
     const int ny = static_cast<int>( std::lround( p.depth / dx ) );
     const int layers = 3;
-    const int travel = static_cast<int>( std::ceil( p.amplitude / dx ) ) + layers + 2;
     const int wall_top = static_cast<int>( std::ceil( 1.6 * p.depth / dx ) );
+    // how far the paddle's back reaches behind x = 0 (a flap's top swings the most)
+    const double reach = p.flap ? wall_top * dx * p.amplitude / p.depth : p.amplitude;
+    const int travel = static_cast<int>( std::ceil( reach / dx ) ) + layers + 2;
     auto at = [dx]( int i, int j ) {
         return Vec{ { Scalar( ( i + 0.5 ) * dx ), Scalar( ( j + 0.5 ) * dx ) } };
     };
@@ -95,7 +108,7 @@ Result run( const Parameters& p )
         for ( int j = 0; j < ny; ++j )
             fluid.push_back( at( i, j ) );
     velocity.assign( fluid.size(), Vec{ { Scalar( 0 ), Scalar( 0 ) } } );
-    // floor (under the piston's travel too) and the far wall: phase 1; the piston: phase 2
+    // floor (under the paddle's travel too) and the far wall: phase 1; the paddle: phase 2
     for ( int i = -travel - layers; i < nx + layers; ++i )
         for ( int j = -layers; j < 0; ++j )
         {
@@ -123,11 +136,25 @@ Result run( const Parameters& p )
     config.min_iterations = p.min_iterations;
     config.domain_lo = Vec{ { Scalar( -( travel + layers ) * dx ), Scalar( -layers * dx ) } };
     config.domain_hi = Vec{ { Scalar( ( nx + layers ) * dx ), Scalar( 2.5 * p.depth ) } };
-    Vec amplitude{ { Scalar( p.amplitude ), Scalar( 0 ) } };
-    config.solid_motions.push_back(
-        pfsph::SolidMotion<2, Scalar>::oscillating( 2, amplitude, p.period, 0.0, p.ramp ) );
+    using Motion = pfsph::SolidMotion<2, Scalar>;
+    if ( p.flap )
+    {
+        // hinged on the floor in the paddle's mid-plane; its face (x = 0) moves by A at the
+        // still-water level, h tan(theta) = A
+        const Vec hinge{ { Scalar( -0.5 * layers * dx ), Scalar( 0 ) } };
+        // clockwise for positive angles: the face moves towards +x above the hinge
+        const typename Motion::axis_type down{ { 0, 0, -1 } };
+        config.solid_motions.push_back( Motion::rocking(
+            2, hinge, std::atan( p.amplitude / p.depth ), p.period, 0.0, p.ramp, down ) );
+    }
+    else
+    {
+        const Vec amplitude{ { Scalar( p.amplitude ), Scalar( 0 ) } };
+        config.solid_motions.push_back(
+            Motion::oscillating( 2, amplitude, p.period, 0.0, p.ramp ) );
+    }
     pfsph::PcisphSolver<2, Scalar> solver(
-        config, { { "water", true, 1000.0 }, { "wall", false, 0.0 }, { "piston", false, 0.0 } } );
+        config, { { "water", true, 1000.0 }, { "wall", false, 0.0 }, { "paddle", false, 0.0 } } );
     solver.set_particles( fluid, velocity, std::vector<int>( fluid.size(), 0 ), solid,
                           solid_phase );
 
@@ -135,7 +162,9 @@ Result run( const Parameters& p )
     r.fluid = static_cast<int>( fluid.size() );
     const double omega = 2 * pfsph::pi<double> / p.period;
     r.k = wavenumber( omega, p.depth );
-    r.theory_height = 2 * p.amplitude * piston_height_ratio( r.k, p.depth );
+    r.theory_height =
+        2 * p.amplitude *
+        ( p.flap ? flap_height_ratio( r.k, p.depth ) : piston_height_ratio( r.k, p.depth ) );
     const std::size_t np = p.probes.size();
     // Least squares of eta(t) = a cos(omega t) + b sin(omega t) + c over the window, per probe:
     // the normal equations' sums.

@@ -427,10 +427,33 @@ TYPED_TEST( MotionTest, RotationKinematicsAreConsistent )
                     << "t " << t << " axis " << d;
             EXPECT_LE( double( pfsph::norm( v ) ), m.max_speed( radius ) * ( 1 + 1e-6 ) );
         }
+    // sweep: a full turn gives the circle's box; a part turn and a rocking motion boxes that
+    // hold every position along the way, little larger than the arc's
     auto lo = V::zero(), hi = lo;
     spin.sweep( x0, lo, hi ); // the circle of radius 0.1 about the pivot, as a box
     EXPECT_NEAR( double( lo[0] ), 0.0, 1e-7 );
     EXPECT_NEAR( double( hi[1] ), -0.1, 1e-7 );
+    for ( const M& m : { quarter, clockwise, flap } )
+    {
+        m.sweep( y0, lo, hi );
+        V seen_lo = y0, seen_hi = y0;
+        for ( int k = 0; k <= 400; ++k )
+        {
+            const V x = m.position( y0, 0.01 * k );
+            for ( int d = 0; d < Dim; ++d )
+            {
+                EXPECT_LE( double( lo[d] ), double( x[d] ) + 1e-7 ) << "t " << 0.01 * k;
+                EXPECT_GE( double( hi[d] ), double( x[d] ) - 1e-7 ) << "t " << 0.01 * k;
+                seen_lo[d] = std::min( seen_lo[d], x[d] );
+                seen_hi[d] = std::max( seen_hi[d], x[d] );
+            }
+        }
+        for ( int d = 0; d < Dim; ++d )
+        {
+            EXPECT_GT( double( lo[d] ), double( seen_lo[d] ) - 2e-3 );
+            EXPECT_LT( double( hi[d] ), double( seen_hi[d] ) + 2e-3 );
+        }
+    }
 }
 
 //! A paddle turning in a fluid beside a static floor: after steps every solid particle is at

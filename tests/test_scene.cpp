@@ -569,11 +569,44 @@ TEST_P( SceneTest, SolidMotion )
     scene["phases"][1]["motion"]["ramp"] = 2.0;
     EXPECT_EQ( pfsph::parse_scene( scene, source ).phases[1].motion->ramp, 2.0 );
 
+    // rotations: the axis defaults to +z; a rotation without `angle` never stops
+    scene["phases"][1]["motion"] = {
+        { "id", "rotation" }, { "pivot", vec( 0.1 ) }, { "angular_velocity", -2.0 } };
+    spec = pfsph::parse_scene( scene, source );
+    EXPECT_EQ( spec.phases[1].motion->id, "rotation" );
+    EXPECT_EQ( spec.phases[1].motion->pivot, std::vector<double>( dim(), 0.1 ) );
+    EXPECT_EQ( spec.phases[1].motion->angular_velocity, -2.0 );
+    EXPECT_EQ( spec.phases[1].motion->axis, ( std::vector<double>{ 0.0, 0.0, 1.0 } ) );
+    EXPECT_TRUE( std::isinf( spec.phases[1].motion->angle ) );
+    scene["phases"][1]["motion"] = { { "id", "rocking" }, { "pivot", vec( 0.0 ) },
+                                     { "angle", 0.1 },    { "period", 1.5 },
+                                     { "ramp", 3.0 },     { "axis", json{ 0.0, 0.0, -1.0 } } };
+    spec = pfsph::parse_scene( scene, source );
+    EXPECT_EQ( spec.phases[1].motion->angle, 0.1 );
+    EXPECT_EQ( spec.phases[1].motion->period, 1.5 );
+    EXPECT_EQ( spec.phases[1].motion->axis[2], -1.0 );
+    scene["phases"][1]["motion"]["axis"] = json{ 1.0, 0.0, 0.0 };
+    if ( dim() == 2 )
+        expect_error( scene, "phases[1].motion.axis", "[0, 0, -1] in 2D" );
+    else
+        EXPECT_EQ( pfsph::parse_scene( scene, source ).phases[1].motion->axis[0], 1.0 );
+    scene["phases"][1]["motion"]["axis"] = json{ 0.0, 0.0, 0.0 };
+    expect_error( scene, "phases[1].motion.axis", "expected" );
+    scene["phases"][1]["motion"]["axis"] = json{ 0.0, 0.0, 1.0 };
+    scene["phases"][1]["motion"].erase( "pivot" );
+    expect_error( scene, "phases[1].motion.pivot", "required field missing" );
+    scene["phases"][1]["motion"]["pivot"] = vec( 0.0 );
+    scene["phases"][1]["motion"]["angular_velocity"] = 1.0;
+    expect_error( scene, "phases[1].motion.angular_velocity", "unknown" );
+
     // errors name the field
+    scene["phases"][1]["motion"] = {
+        { "id", "oscillation" }, { "amplitude", vec( 0.02 ) }, { "period", 0.5 } };
     scene["phases"][1]["motion"]["period"] = 0.0;
     expect_error( scene, "phases[1].motion.period", "positive number" );
     scene["phases"][1]["motion"] = { { "id", "spin" } };
-    expect_error( scene, "phases[1].motion.id", "\"linear\" | \"oscillation\"" );
+    expect_error( scene, "phases[1].motion.id",
+                  "\"linear\" | \"oscillation\" | \"rotation\" | \"rocking\"" );
     scene["phases"][1]["motion"] = { { "velocity", velocity } };
     expect_error( scene, "phases[1].motion.id", "required field missing" );
     scene["phases"][1]["motion"] = { { "id", "linear" }, { "velocity", json{ 1.0 } } };

@@ -401,7 +401,8 @@ TEST( DamBreak2D, FrontAgainstMartinMoyce )
 // the first harmonic of the surface elevation over t = 2.5-5.5 s at 0.4 m (0.33 L) and 1.2 m
 // (0.99 L) from the piston, at dx = 1 cm (20 layers of water) and 2 cm. Measured 2026-12-16
 // (docs/SOLVER.md, moving solids), with the free-fall time-step term (dt about 1 ms at dx =
-// 1 cm): 0.85 / 0.73 of theory at dx = 1 cm, 0.80 / 0.45 at 2 cm (at a fixed 2 ms before it:
+// 1 cm): 0.87 / 0.73 of theory at dx = 1 cm, 0.81 / 0.48 at 2 cm (0.85-0.89 / 0.73-0.75 when
+// the stroke changes by 5e-9 of itself: the particles' motion is chaotic; at a fixed 2 ms:
 // 0.88 / 0.72 and 0.82 / 0.53; 0.89 / 0.76 at 5 mm and 1 ms): the piston makes the wave's
 // height near it within 15%, and the numerical damping along the flume shrinks with dx.
 TEST( WaveMaker2D, PistonWaveHeightAgainstBiesel )
@@ -431,6 +432,38 @@ TEST( WaveMaker2D, PistonWaveHeightAgainstBiesel )
     EXPECT_NEAR( near[0], 1.0, 0.15 );                      // the wave the piston makes
     EXPECT_GT( far[0], 0.6 );                               // after a wavelength at dx = 1 cm
     EXPECT_GT( far[0] / near[0], far[1] / near[1] + 0.05 ); // less damping at the finer dx
+}
+
+// The same flume with a flap hinged on the floor in the paddle's mid-plane (a rocking solid,
+// angle amplitude atan(A / h), so the stroke at the still-water level is 4 cm) against
+// Biesel's flap transfer function H / S = 4 (sinh kh / kh) (kh sinh kh - cosh kh + 1) /
+// (sinh 2kh + 2kh) = 0.549 at dx = 1 cm. Measured 2026-12-16: 0.85 / 0.69 of theory at 0.33 /
+// 0.99 L (0.88 / 0.68 with the stroke changed by 5e-9 of itself; 0.86 / 0.80 at dx = 5 mm):
+// the same share next to the paddle, and the same damping along the flume, as the piston's.
+TEST( WaveMaker2D, FlapWaveHeightAgainstBiesel )
+{
+    flume::Parameters p;
+    p.flap = true;
+    p.length = 3.5;
+    p.ramp = 1.0;
+    p.end = 5.5;
+    p.window_start = 2.5;
+    p.window_end = 5.5;
+    p.probes = { 0.4, 1.2 };
+    p.spacing = 0.01;
+    const flume::Result result = flume::run<double>( p );
+    ASSERT_FALSE( result.blown_up );
+    EXPECT_EQ( result.removed, 0 );
+    const double near = result.height[0] / result.theory_height;
+    const double far = result.height[1] / result.theory_height;
+    std::printf( "[flap wave maker] dx %.2f m: H / H_Biesel %.4f at 0.33 L, %.4f at 0.99 L; mean "
+                 "level %+.4f m\n",
+                 p.spacing, near, far, result.mean_level[0] );
+    EXPECT_NEAR( result.theory_height / ( 2 * p.amplitude ), 0.5486, 1e-3 );
+    EXPECT_LT( std::fabs( result.mean_level[0] ), 0.5 * p.spacing );
+    EXPECT_NEAR( near, 1.0, 0.2 );
+    EXPECT_GT( far, 0.55 );
+    EXPECT_LT( far, near );
 }
 
 } // namespace

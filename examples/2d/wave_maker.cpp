@@ -1,7 +1,8 @@
-//! A piston wave maker in a 2D flume (examples/wave_flume.hpp): prints the wave height at the
-//! probes against linear wave-maker theory (Biesel's transfer function), with the run's cost.
+//! A piston or flap wave maker in a 2D flume (examples/wave_flume.hpp): prints the wave height
+//! at the probes against linear wave-maker theory (Biesel's transfer functions), with the
+//! run's cost. --amplitude is half the stroke at the still-water level (for --flap too).
 //!
-//!   wave_maker [--depth 0.2] [--period 1] [--amplitude 0.02] [--ramp 2] [--dx 0.01]
+//!   wave_maker [--flap] [--depth 0.2] [--period 1] [--amplitude 0.02] [--ramp 2] [--dx 0.01]
 //!              [--length 4] [--nu 1e-6] [--dt 2e-3] [--end 6] [--window 3,6]
 //!              [--probes 1.5,2] [--min-iterations 2] [--float]
 #include "../surface_tension_common.hpp"
@@ -18,8 +19,9 @@ int run( const flume::Parameters& p, const char* scalar )
     const flume::Result r = flume::run<Scalar>( p );
     const double seconds = clock.seconds();
     const double L = 2 * pfsph::pi<double> / r.k;
-    std::printf( "wave_maker (%s): depth %g m, period %g s, stroke %g m, dx %g m (%d fluid)\n",
-                 scalar, p.depth, p.period, 2 * p.amplitude, p.spacing, r.fluid );
+    std::printf( "wave_maker (%s, %s): depth %g m, period %g s, stroke %g m, dx %g m (%d fluid)\n",
+                 p.flap ? "flap" : "piston", scalar, p.depth, p.period, 2 * p.amplitude, p.spacing,
+                 r.fluid );
     std::printf( "  linear theory: k h %.4f, wavelength %.4f m, H / S %.4f, H %.5f m\n",
                  r.k * p.depth, L, r.theory_height / ( 2 * p.amplitude ), r.theory_height );
     for ( std::size_t k = 0; k < p.probes.size(); ++k )
@@ -38,6 +40,7 @@ int main( int argc, char* argv[] )
     Kokkos::ScopeGuard guard( argc, argv );
     const st::Options opt{ argc, argv };
     flume::Parameters p;
+    p.flap = opt.has( "--flap" );
     p.depth = opt.number( "--depth", p.depth );
     p.period = opt.number( "--period", p.period );
     p.amplitude = opt.number( "--amplitude", p.amplitude );

@@ -198,13 +198,22 @@ PcisphConfig<Dim, Scalar> pcisph_config( const SceneSpec& spec )
     {
         if ( !spec.phases[p].motion )
             continue;
+        using motion_type = SolidMotion<Dim, Scalar>;
         const MotionSpec& m = *spec.phases[p].motion;
         const int phase = static_cast<int>( p );
-        config.solid_motions.push_back(
-            m.id == "linear" ? SolidMotion<Dim, Scalar>::lifted( phase, vec( m.velocity ),
-                                                                 m.distance, m.ramp, m.start )
-                             : SolidMotion<Dim, Scalar>::oscillating( phase, vec( m.amplitude ),
-                                                                      m.period, m.start, m.ramp ) );
+        const typename motion_type::axis_type axis{ { m.axis[0], m.axis[1], m.axis[2] } };
+        if ( m.id == "linear" )
+            config.solid_motions.push_back(
+                motion_type::lifted( phase, vec( m.velocity ), m.distance, m.ramp, m.start ) );
+        else if ( m.id == "oscillation" )
+            config.solid_motions.push_back(
+                motion_type::oscillating( phase, vec( m.amplitude ), m.period, m.start, m.ramp ) );
+        else if ( m.id == "rotation" )
+            config.solid_motions.push_back( motion_type::rotating(
+                phase, vec( m.pivot ), m.angular_velocity, m.angle, m.ramp, m.start, axis ) );
+        else
+            config.solid_motions.push_back( motion_type::rocking(
+                phase, vec( m.pivot ), m.angle, m.period, m.start, m.ramp, axis ) );
     }
     config.shifting_velocity_correction = spec.solver.shifting_velocity_correction;
     config.density_tolerance = Scalar( spec.solver.density_tolerance );

@@ -105,30 +105,62 @@ inline std::string read_shape( const ObjectReader& reader,
 inline MotionSpec read_motion( const SceneSpec& spec, const ObjectReader& phase )
 {
     const std::string path = phase.child_path( "motion" );
-    const ObjectReader probe( phase.json().at( "motion" ), path, phase.source(), AnyKeys{} );
+    const nlohmann::json& json = phase.json().at( "motion" );
+    const ObjectReader probe( json, path, phase.source(), AnyKeys{} );
     MotionSpec m;
+    const char* ids = "\"linear\" | \"oscillation\" | \"rotation\" | \"rocking\"";
     if ( !probe.has( "id" ) )
-        probe.fail( "id", "required field missing: expected \"linear\" | \"oscillation\"" );
-    m.id = probe.choice( "id", { "linear", "oscillation" }, "" );
+        probe.fail( "id", std::string( "required field missing: expected " ) + ids );
+    m.id = probe.choice( "id", { "linear", "oscillation", "rotation", "rocking" }, "" );
     const std::size_t dim = static_cast<std::size_t>( spec.dim );
+    const double infinity = std::numeric_limits<double>::infinity();
     if ( m.id == "linear" )
     {
-        const ObjectReader r( phase.json().at( "motion" ), path, phase.source(),
+        const ObjectReader r( json, path, phase.source(),
                               { "id", "start", "velocity", "ramp", "distance" } );
         m.start = r.number( "start", any_number(), 0.0 );
         m.velocity = r.vector( "velocity", dim, any_number() );
         m.ramp = r.number( "ramp", non_negative(), 0.0 );
-        m.distance = r.number( "distance", positive(), std::numeric_limits<double>::infinity() );
+        m.distance = r.number( "distance", positive(), infinity );
+        return m;
     }
-    else
+    if ( m.id == "oscillation" )
     {
-        const ObjectReader r( phase.json().at( "motion" ), path, phase.source(),
+        const ObjectReader r( json, path, phase.source(),
                               { "id", "start", "amplitude", "period", "ramp" } );
         m.start = r.number( "start", any_number(), 0.0 );
         m.amplitude = r.vector( "amplitude", dim, any_number() );
         m.period = r.number( "period", positive() );
         m.ramp = r.number( "ramp", non_negative(), 0.0 );
+        return m;
     }
+    // rotation and rocking
+    auto read_axis = [&]( const ObjectReader& r ) {
+        m.start = r.number( "start", any_number(), 0.0 );
+        m.pivot = r.vector( "pivot", dim, any_number() );
+        m.axis = r.vector( "axis", 3, any_number(), m.axis );
+        const bool planar = m.axis[0] == 0 && m.axis[1] == 0;
+        if ( dim == 2 && ( !planar || m.axis[2] == 0 ) )
+            r.fail( "axis", "expected [0, 0, 1] (counter-clockwise) or [0, 0, -1] in 2D" );
+        if ( planar && m.axis[2] == 0 )
+            r.fail( "axis", "expected a non-zero vector, got [0, 0, 0]" );
+        m.ramp = r.number( "ramp", non_negative(), 0.0 );
+    };
+    if ( m.id == "rotation" )
+    {
+        const ObjectReader r(
+            json, path, phase.source(),
+            { "id", "start", "pivot", "axis", "angular_velocity", "ramp", "angle" } );
+        read_axis( r );
+        m.angular_velocity = r.number( "angular_velocity", any_number() );
+        m.angle = r.number( "angle", positive(), infinity );
+        return m;
+    }
+    const ObjectReader r( json, path, phase.source(),
+                          { "id", "start", "pivot", "axis", "angle", "period", "ramp" } );
+    read_axis( r );
+    m.angle = r.number( "angle", non_negative() );
+    m.period = r.number( "period", positive() );
     return m;
 }
 

@@ -40,18 +40,29 @@ struct BoxSpec
 };
 
 //! A prescribed motion of a solid phase (pfsph::SolidMotion): `"id": "linear"` (from rest at
-//! `start`, accelerating over `ramp` s to `velocity`, stopping after `distance` m) or
+//! `start`, accelerating over `ramp` s to `velocity`, stopping after `distance` m),
 //! `"id": "oscillation"` (`amplitude` sin(2 pi (t - start) / `period`), the amplitude growing
-//! from 0 over `ramp` s).
+//! from 0 over `ramp` s), `"id": "rotation"` (about `axis` through `pivot`, spinning up over
+//! `ramp` s to `angular_velocity`, stopping after `angle` rad) or `"id": "rocking"` (the angle
+//! `angle` sin(2 pi (t - start) / `period`) about `axis` through `pivot`, ramped as an
+//! oscillation: a flap wave maker).
 struct MotionSpec
 {
-    std::string id;                //!< "linear" | "oscillation"
+    std::string id;                //!< "linear" | "oscillation" | "rotation" | "rocking"
     double start = 0.0;            //!< s
     std::vector<double> velocity;  //!< linear, m/s (dim components)
     double ramp = 0.0;             //!< s
     double distance = 0.0;         //!< linear, m; infinity when the key is absent
     std::vector<double> amplitude; //!< oscillation, m (dim components)
-    double period = 0.0;           //!< oscillation, s
+    double period = 0.0;           //!< oscillation and rocking, s
+    std::vector<double> pivot;     //!< rotation and rocking, m (dim components)
+    //! rotation and rocking: 3 components (right-hand rule); in 2D [0, 0, 1] (the default,
+    //! counter-clockwise) or [0, 0, -1]
+    std::vector<double> axis{ 0.0, 0.0, 1.0 };
+    double angular_velocity = 0.0; //!< rotation, rad/s
+    //! rotation: rad turned before it stops (infinity when the key is absent); rocking: the
+    //! amplitude, rad
+    double angle = 0.0;
 };
 
 //! One phase (material). Phases are referred to by index into `SceneSpec::phases`.

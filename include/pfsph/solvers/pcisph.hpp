@@ -572,7 +572,8 @@ class PcisphSolver
     {
         Scalar dt = _config.dt_max;
         Scalar speed = _max_speed;
-        for ( std::size_t k = 0; k < _config.solid_motions.size(); ++k )
+        // (_motion_radius is set with the particles: none before)
+        for ( std::size_t k = 0; k < _motion_radius.size(); ++k )
             speed = pfsph::max( speed,
                                 Scalar( _config.solid_motions[k].max_speed( _motion_radius[k] ) ) );
         if ( speed > Scalar( 0 ) )

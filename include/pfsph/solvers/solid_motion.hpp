@@ -286,16 +286,45 @@ struct SolidMotion
 
     //! Componentwise bounds lo <= x(t) <= hi over all t of the particle that started at x0:
     //! along the path of a translation (its start only for a linear motion that never stops,
-    //! whose path has no end to cover), the ball about the pivot that a rotation stays in.
+    //! whose path has no end to cover); along the arc of a rotation that turns by less than a
+    //! full turn (the arc's points sampled every pi/32 at most, the box padded by the sagitta
+    //! between samples), the ball about the pivot otherwise.
     void sweep( const vec_type& x0, vec_type& lo, vec_type& hi ) const
     {
         if ( rotates() )
         {
-            const Scalar r = norm( x0 - pivot );
+            const double r = double( norm( x0 - pivot ) );
+            const double end = angular_velocity < 0 ? -angle : angle;
+            const double from = kind == Kind::rocking ? -angle : std::fmin( 0.0, end );
+            const double to = kind == Kind::rocking ? angle : std::fmax( 0.0, end );
+            if ( !(to - from < 2 * pi<double>))
+            {
+                for ( int d = 0; d < Dim; ++d )
+                {
+                    lo[d] = Scalar( double( pivot[d] ) - r );
+                    hi[d] = Scalar( double( pivot[d] ) + r );
+                }
+                return;
+            }
+            const int samples =
+                1 + static_cast<int>( std::ceil( ( to - from ) * 32 / pi<double> ) );
+            const double step = ( to - from ) / ( samples - 1 > 0 ? samples - 1 : 1 );
+            const double pad = r * ( 1 - std::cos( 0.5 * step ) ) + 1e-6 * r;
             for ( int d = 0; d < Dim; ++d )
             {
-                lo[d] = pivot[d] - r;
-                hi[d] = pivot[d] + r;
+                lo[d] = Scalar( std::numeric_limits<double>::infinity() );
+                hi[d] = Scalar( -std::numeric_limits<double>::infinity() );
+            }
+            for ( int k = 0; k < samples; ++k )
+            {
+                const double theta = from + k * step;
+                const vec_type x =
+                    pivot + combine( 1, std::sin( theta ), 1 - std::cos( theta ) ) * ( x0 - pivot );
+                for ( int d = 0; d < Dim; ++d )
+                {
+                    lo[d] = Scalar( std::fmin( double( lo[d] ), double( x[d] ) - pad ) );
+                    hi[d] = Scalar( std::fmax( double( hi[d] ), double( x[d] ) + pad ) );
+                }
             }
             return;
         }
