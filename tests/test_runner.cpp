@@ -492,6 +492,45 @@ TEST( Runner, MovingSolidsAreWrittenAtEveryOutputTime )
     EXPECT_NEAR( top( frames.front() ), 0.195, 1e-6 );
 }
 
+// A paddle (3 x 10 particles, x 0.1-0.13, y 0.05-0.15) turning counter-clockwise about its
+// centre by a quarter turn within 5 ms and then stopping: the written solids show it lying along
+// x, its left arm (x' = 0.115 - (y - 0.1), y' = 0.1 + (x - 0.115)) where no solid was at first.
+TEST( Runner, RotatingSolidsAreWrittenWhereTheyTurn )
+{
+    const fs::path dir = scratch( "paddle" );
+    json scene = tiny_scene();
+    scene["phases"].push_back( json::parse(
+        R"({ "name": "paddle", "kind": "solid",
+             "motion": { "id": "rotation", "pivot": [0.115, 0.1], "angular_velocity": 314.159265,
+                         "angle": 1.5707963 } })" ) );
+    scene["solid_blocks"].push_back( json::parse(
+        R"({ "phase": "paddle", "box": { "min": [0.1, 0.05], "max": [0.13, 0.15] } })" ) );
+    const RunResult result = run( dir, scene, dir / "out" );
+    ASSERT_EQ( result.code, pfsph::io::exit_done ) << result.messages;
+    const fs::path output = dir / "out";
+    std::vector<std::string> frames;
+    for ( const std::string& name : listing( output ) )
+        if ( name.rfind( "solids_", 0 ) == 0 )
+            frames.push_back( name );
+    ASSERT_EQ( frames.size(), 5u ); // 0, 2.5, 5, 7.5, 10 ms
+    auto left_arm = [&]( const std::string& name ) {
+        std::size_t n = 0;
+        const std::vector<double> values = vtu_values( output / name, n );
+        EXPECT_EQ( n, 36u * 23u - 30u * 20u + 30u ) << name;
+        int inside = 0;
+        for ( std::size_t i = 0; i < n; ++i )
+        {
+            const double x = values[values.size() - 3 * n + 3 * i];
+            const double y = values[values.size() - 3 * n + 3 * i + 1];
+            inside += x > 0.055 && x < 0.105 && y > 0.085 && y < 0.115;
+        }
+        return inside;
+    };
+    EXPECT_EQ( left_arm( frames.front() ), 0 );
+    EXPECT_EQ( left_arm( frames[3] ), 12 ); // x' 0.07-0.10 x 3 layers, stopped at a quarter turn
+    EXPECT_EQ( left_arm( frames.back() ), 12 );
+}
+
 //! The tiny tank with a second fluid phase `name` (rest density `density`) beside water; only
 //! the water block (x in [0, 0.1], y in [0, 0.15]): the test adds the second fluid's block.
 json tiny_two_fluid_scene( const std::string& name, double density )
