@@ -563,60 +563,72 @@ TYPED_TEST( MotionTest, TurningCylinderDrivesCouetteFlow )
         ring( r1 - ( k + 0.5 ) * dx, false, 2 ); // turning
         ring( r2 + ( k + 0.5 ) * dx, false, 1 ); // static
     }
-    auto config = config_for<Dim, S>( dx, -r2 - 4 * dx, r2 + 4 * dx );
-    config.gravity = V::zero();
-    config.viscosity = S( nu );
-    config.boundary_viscosity = S( nu );
-    config.dt_max = S( 1 ); // the viscous limit, 0.03 h^2 / nu = 12 ms, sets the step
-    config.solid_motions.push_back( Motion<TypeParam>::rotating( 2, V::zero(), omega ) );
-    Solver<TypeParam> solver( config, phases );
-    solver.set_particles( layout.fluid_x, layout.fluid_v, layout.fluid_phase, layout.solid_x,
-                          layout.solid_phase );
-    const double viscous_time = ( r2 - r1 ) * ( r2 - r1 ) / nu;
-    while ( solver.time() < 0.6 * viscous_time ) // the slowest mode then decays to 0.3 %
-        ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
-    const auto x = pfsph_test::host_copy( solver.fluid().x );
-    const auto v = pfsph_test::host_copy( solver.fluid().v );
-    const int rings = n2 - n1;
-    std::vector<double> sum( rings, 0.0 ), radial( rings, 0.0 );
-    std::vector<int> count( rings, 0 );
-    for ( int i = 0; i < solver.fluid().count; ++i )
+    double rms[2] = { 0, 0 };
+    for ( const auto mode : { pfsph::WallVelocity::rigid, pfsph::WallVelocity::extrapolated } )
     {
-        const double px = double( x( i )[0] ), py = double( x( i )[1] ), r = std::hypot( px, py );
-        const int k = static_cast<int>( std::floor( ( r - r1 ) / dx ) );
-        if ( k < 0 || k >= rings )
-            continue;
-        sum[k] += ( -py * double( v( i )[0] ) + px * double( v( i )[1] ) ) / r;
-        radial[k] += ( px * double( v( i )[0] ) + py * double( v( i )[1] ) ) / r;
-        ++count[k];
+        const bool extrapolated = mode == pfsph::WallVelocity::extrapolated;
+        auto config = config_for<Dim, S>( dx, -r2 - 4 * dx, r2 + 4 * dx );
+        config.gravity = V::zero();
+        config.viscosity = S( nu );
+        config.boundary_viscosity = S( nu );
+        config.wall_velocity = mode;
+        config.dt_max = S( 1 ); // the viscous limit, 0.03 h^2 / nu = 12 ms, sets the step
+        config.solid_motions.push_back( Motion<TypeParam>::rotating( 2, V::zero(), omega ) );
+        Solver<TypeParam> solver( config, phases );
+        solver.set_particles( layout.fluid_x, layout.fluid_v, layout.fluid_phase, layout.solid_x,
+                              layout.solid_phase );
+        const double viscous_time = ( r2 - r1 ) * ( r2 - r1 ) / nu;
+        while ( solver.time() < 0.6 * viscous_time ) // the slowest mode then decays to 0.3 %
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+        const auto x = pfsph_test::host_copy( solver.fluid().x );
+        const auto v = pfsph_test::host_copy( solver.fluid().v );
+        const int rings = n2 - n1;
+        std::vector<double> sum( rings, 0.0 ), radial( rings, 0.0 );
+        std::vector<int> count( rings, 0 );
+        for ( int i = 0; i < solver.fluid().count; ++i )
+        {
+            const double px = double( x( i )[0] ), py = double( x( i )[1] ),
+                         r = std::hypot( px, py );
+            const int k = static_cast<int>( std::floor( ( r - r1 ) / dx ) );
+            if ( k < 0 || k >= rings )
+                continue;
+            sum[k] += ( -py * double( v( i )[0] ) + px * double( v( i )[1] ) ) / r;
+            radial[k] += ( px * double( v( i )[0] ) + py * double( v( i )[1] ) ) / r;
+            ++count[k];
+        }
+        const double u_wall = omega * r1, a = -omega * r1 * r1 / ( r2 * r2 - r1 * r1 ),
+                     b = omega * r1 * r1 * r2 * r2 / ( r2 * r2 - r1 * r1 );
+        double worst = 0, worst_inner = 0, worst_radial = 0, l2 = 0;
+        for ( int k = 0; k < rings; ++k )
+        {
+            ASSERT_GT( count[k], 0 ) << "ring " << k;
+            const double r = r1 + ( k + 0.5 ) * dx, exact = a * r + b / r;
+            const double err = std::fabs( sum[k] / count[k] - exact ) / u_wall;
+            l2 += err * err;
+            ( k >= 2 && k < rings - 2 ? worst_inner : worst ) =
+                std::max( k >= 2 && k < rings - 2 ? worst_inner : worst, err );
+            worst_radial = std::max( worst_radial, std::fabs( radial[k] / count[k] ) / u_wall );
+        }
+        worst = std::max( worst, worst_inner );
+        l2 = std::sqrt( l2 / rings );
+        std::printf(
+            "[couette] %s: %d fluid, %d solid, t = %.2f viscous times: |u - u_exact| / U_wall "
+            "rms %.4f, max %.4f (%.4f without the two rings at each wall), mean radial "
+            "|u_r| / U max %.4f, removed %d\n",
+            extrapolated ? "extrapolated wall velocity" : "rigid wall velocity",
+            solver.fluid().count, solver.solid().count, solver.time() / viscous_time, l2, worst,
+            worst_inner, worst_radial, solver.removed_total() );
+        // Measured (double and float): rigid: rms 0.048, max 0.088 at the turning wall, where
+        // the fluid lags (the wall particles inside the cylinder move slower than its
+        // surface); extrapolated: rms 0.025, max 0.039; at dx / 2 0.032 / 0.054 and 0.019 /
+        // 0.030 (docs/SOLVER.md).
+        EXPECT_LT( l2, extrapolated ? 0.035 : 0.07 );
+        EXPECT_LT( worst, extrapolated ? 0.06 : 0.12 );
+        rms[extrapolated] = l2;
+        EXPECT_LT( worst_radial, 0.02 );
+        EXPECT_EQ( solver.removed_total(), 0 );
     }
-    const double u_wall = omega * r1, a = -omega * r1 * r1 / ( r2 * r2 - r1 * r1 ),
-                 b = omega * r1 * r1 * r2 * r2 / ( r2 * r2 - r1 * r1 );
-    double worst = 0, worst_inner = 0, worst_radial = 0, l2 = 0;
-    for ( int k = 0; k < rings; ++k )
-    {
-        ASSERT_GT( count[k], 0 ) << "ring " << k;
-        const double r = r1 + ( k + 0.5 ) * dx, exact = a * r + b / r;
-        const double err = std::fabs( sum[k] / count[k] - exact ) / u_wall;
-        l2 += err * err;
-        ( k >= 2 && k < rings - 2 ? worst_inner : worst ) =
-            std::max( k >= 2 && k < rings - 2 ? worst_inner : worst, err );
-        worst_radial = std::max( worst_radial, std::fabs( radial[k] / count[k] ) / u_wall );
-    }
-    worst = std::max( worst, worst_inner );
-    l2 = std::sqrt( l2 / rings );
-    std::printf( "[couette] %d fluid, %d solid, t = %.2f viscous times: |u - u_exact| / U_wall "
-                 "rms %.4f, max %.4f (%.4f without the two rings at each wall), mean radial "
-                 "|u_r| / U max %.4f, removed %d\n",
-                 solver.fluid().count, solver.solid().count, solver.time() / viscous_time, l2,
-                 worst, worst_inner, worst_radial, solver.removed_total() );
-    // Measured (double and float): rms 0.048, max 0.088 at the turning wall, where the fluid
-    // lags (the wall particles inside the cylinder move slower than its surface); at dx / 2
-    // rms 0.032, max 0.054 (docs/SOLVER.md).
-    EXPECT_LT( l2, 0.07 );
-    EXPECT_LT( worst, 0.12 );
-    EXPECT_LT( worst_radial, 0.02 );
-    EXPECT_EQ( solver.removed_total(), 0 );
+    EXPECT_LT( rms[1], 0.7 * rms[0] ); // the mirrored wall velocity enforces no-slip better
 }
 
 TYPED_TEST( MotionTest, InvalidMotionsAreRejectedByName )

@@ -301,6 +301,15 @@ TEST_P( SceneTest, UnknownModelIds )
     scene = base_scene( dim() );
     scene["viscosity"] = { { "id", "artificial" } };
     expect_error( scene, "viscosity.id", "got \"artificial\"" );
+    scene["viscosity"] = { { "id", "morris" },
+                           { "nu", 1e-6 },
+                           { "boundary_nu", 1e-6 },
+                           { "wall_velocity", "mirror" } };
+    expect_error( scene, "viscosity.wall_velocity", "\"rigid\" | \"extrapolated\"" );
+    scene["viscosity"]["wall_velocity"] = "extrapolated";
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).viscosity.wall_velocity, "extrapolated" );
+    scene["viscosity"].erase( "wall_velocity" );
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).viscosity.wall_velocity, "rigid" );
     scene = base_scene( dim() );
     scene["interaction"] = { { "force", "lennard_jones" } };
     expect_error( scene, "interaction.force", "\"cosine\"" );

@@ -185,6 +185,9 @@ PcisphConfig<Dim, Scalar> pcisph_config( const SceneSpec& spec )
     const bool morris = spec.viscosity.id == "morris";
     config.viscosity = Scalar( morris ? spec.viscosity.nu : 0.0 );
     config.boundary_viscosity = Scalar( morris ? spec.viscosity.boundary_nu : 0.0 );
+    config.wall_velocity = spec.viscosity.wall_velocity == "extrapolated"
+                               ? WallVelocity::extrapolated
+                               : WallVelocity::rigid;
     config.solid_volume =
         spec.solver.solid_volume == "akinci" ? SolidVolume::akinci : SolidVolume::rest;
     config.boundary_pressure = spec.solver.boundary_pressure == "extrapolated"

@@ -595,12 +595,14 @@ inline void read_models( SceneSpec& spec, const ObjectReader& root )
     if ( root.has( "viscosity" ) )
     {
         ObjectReader reader( root.get( "viscosity", "an object" ), "viscosity", root.source(),
-                             { "id", "nu", "boundary_nu" } );
+                             { "id", "nu", "boundary_nu", "wall_velocity" } );
         if ( !reader.has( "id" ) )
             reader.fail( "id", "required field missing: expected \"none\" | \"morris\"" );
         spec.viscosity.id = reader.choice( "id", { "none", "morris" }, "none" );
         spec.viscosity.nu = reader.number( "nu", non_negative(), 0.0 );
         spec.viscosity.boundary_nu = reader.number( "boundary_nu", non_negative(), 0.0 );
+        spec.viscosity.wall_velocity =
+            reader.choice( "wall_velocity", { "rigid", "extrapolated" }, "rigid" );
     }
 }
 

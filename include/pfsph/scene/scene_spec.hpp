@@ -121,6 +121,8 @@ struct ViscositySpec
     std::string id = "none";  //!< "none" | "morris"
     double nu = 0.0;          //!< kinematic viscosity of the fluid, m^2/s, >= 0
     double boundary_nu = 0.0; //!< kinematic viscosity against solid particles, >= 0
+    //! the solids' velocity in the wall term (pfsph::WallVelocity): "rigid" | "extrapolated"
+    std::string wall_velocity = "rigid";
 };
 
 //! Anisotropic filter of the interaction force (paper Section 3.3, Eqs. 7-12).

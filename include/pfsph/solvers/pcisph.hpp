@@ -130,8 +130,9 @@ class PcisphSolver
         table_view fluid_coupling; //!< c_ab rho0_b V0: c_ij m_j of a fluid neighbour
         table_view solid_coupling; //!< c_aw rho0_a: times V_b gives c_ib m_b of a solid one
         vector_view normal;        //!< Akinci's n_i (surface_area_minimisation; empty otherwise)
-        //! Velocity of each solid particle (PcisphConfig::solid_motions; zero for static
-        //! phases): read by the viscous wall term when `moving_solids`.
+        //! Velocity of each solid particle in the viscous wall term, read when `moving_solids`:
+        //! the wall's own (PcisphConfig::solid_motions; zero for static phases) or, with
+        //! WallVelocity::extrapolated, the fluid's mirrored about it.
         bool moving_solids = false;
         vector_view solid_velocity;
 
@@ -474,6 +475,8 @@ class PcisphSolver
         timed( _times.non_pressure, [&] {
             if ( _config.surface_area_minimisation > Scalar( 0 ) )
                 compute_normals();
+            if ( extrapolates_wall_velocity() )
+                extrapolate_wall_velocity();
             compute_non_pressure();
             return 0;
         } );
@@ -844,6 +847,53 @@ class PcisphSolver
                     head( b ) *= inv;
                 } );
         }
+    }
+
+    //! True when the viscous wall term uses WallVelocity::extrapolated (and there is one).
+    bool extrapolates_wall_velocity() const
+    {
+        return _config.wall_velocity == WallVelocity::extrapolated &&
+               _config.boundary_viscosity > Scalar( 0 ) && _solid.count > 0;
+    }
+
+    //! WallVelocity::extrapolated: u_b = 2 v_b - sum_f v_f W_bf / sum_f W_bf over the fluid
+    //! within h of each solid particle b (v_b its own velocity; u_b = v_b without fluid near),
+    //! at the step's start, by a scatter from the fluid's solid rows.
+    void extrapolate_wall_velocity()
+    {
+        ScopedRegion region( "pfsph::PcisphSolver::extrapolate_wall_velocity" );
+        const int ns = _solid.count;
+        if ( int( _wall_velocity.extent( 0 ) ) < ns )
+        {
+            _wall_velocity = vector_view( "pfsph::PcisphSolver::wall_velocity", ns );
+            _wall_weight = scalar_view( "pfsph::PcisphSolver::wall_weight", ns );
+        }
+        Kokkos::deep_copy( _space, _wall_velocity, vec_type::zero() );
+        Kokkos::deep_copy( _space, _wall_weight, Scalar( 0 ) );
+        const Context c = context();
+        auto sum = _wall_velocity;
+        auto weight = _wall_weight;
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::gather_wall_velocity", fluid_range(),
+            KOKKOS_LAMBDA( const int i ) {
+                const vec_type xi = c.x( i );
+                const vec_type vi = c.v( i );
+                c.solid_rows.for_near_slots( i, [&]( const int, const int b ) {
+                    const Scalar w = c.w.value( norm( xi - c.xb( b ) ) );
+                    pfsph::atomic_add( &weight( b ), w );
+                    for ( int d = 0; d < Dim; ++d )
+                        pfsph::atomic_add( &sum( b )[d], w * vi[d] );
+                } );
+            } );
+        const bool moving = !_config.solid_motions.empty();
+        auto own = _solid_velocity;
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::mirror_wall_velocity",
+            Kokkos::RangePolicy<execution_space>( _space, 0, ns ), KOKKOS_LAMBDA( const int b ) {
+                const vec_type vb = moving ? own( b ) : vec_type::zero();
+                const Scalar w = weight( b );
+                sum( b ) = w > Scalar( 0 ) ? vb * Scalar( 2 ) - sum( b ) * ( Scalar( 1 ) / w ) : vb;
+            } );
     }
 
     //! x_pred = x + dt (v + dt a), a = a_other + a_pressure + a_int.
@@ -1279,8 +1329,8 @@ class PcisphSolver
         c.fluid_coupling = _fluid_coupling;
         c.solid_coupling = _solid_coupling;
         c.normal = _normal;
-        c.moving_solids = !_config.solid_motions.empty();
-        c.solid_velocity = _solid_velocity;
+        c.moving_solids = !_config.solid_motions.empty() || extrapolates_wall_velocity();
+        c.solid_velocity = extrapolates_wall_velocity() ? _wall_velocity : _solid_velocity;
         return c;
     }
 
@@ -1513,6 +1563,9 @@ class PcisphSolver
     solid_type _solid_buffer; //!< the re-sort's target (solid_motions; empty otherwise)
     //! solid_motions (empty otherwise): each solid particle's velocity, each phase's pose
     vector_view _solid_velocity;
+    //! WallVelocity::extrapolated (empty otherwise): the mirrored velocity, the weights
+    vector_view _wall_velocity;
+    scalar_view _wall_weight;
     pose_view _poses;
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot

@@ -41,6 +41,16 @@ enum class BoundaryPressure
                  //!< walls that do not accelerate (a_b = 0; moving walls at constant velocity)
 };
 
+//! Velocity of solid particles in the viscous wall term (boundary_viscosity > 0).
+enum class WallVelocity
+{
+    rigid,       //!< the wall's own velocity at the particle (zero for static walls): the fluid
+                 //!< slips, by about dx (docs/SOLVER.md, circular Couette flow)
+    extrapolated //!< Adami et al. 2012: u_b = 2 v_b - sum_f v_f W_bf / sum_f W_bf, the fluid's
+                 //!< velocity mirrored about the wall's, so that the two average to v_b at the
+                 //!< wall (one more pass over the fluid-solid pairs per step)
+};
+
 //! One phase: a fluid with a rest density, or a solid (boundary particles).
 struct Phase
 {
@@ -71,6 +81,7 @@ struct PcisphConfig
     Scalar boundary_viscosity = Scalar( 0 ); //!< nu against solids (0: free slip)
     SolidVolume solid_volume = SolidVolume::akinci;
     BoundaryPressure boundary_pressure = BoundaryPressure::akinci;
+    WallVelocity wall_velocity = WallVelocity::rigid;
     //! false: pressure accelerations are divided by the lattice constant gamma; true: by a
     //! per-particle gamma_i = -(1/Dim) sum_j V_j x_ij . grad W_ij measured every step over
     //! fluid and solid neighbours (floored at gamma / 2), fluid pair terms multiplied by
