@@ -396,6 +396,20 @@ TEST( DamBreak2D, FrontAgainstMartinMoyce )
     EXPECT_EQ( solver.removed_total(), 0 );
 }
 
+//! The flume of both wave-maker tests: 3.5 m, the paddle ramped over 1 s, the first harmonic
+//! fitted over t = 2.5-5.5 s at 0.4 and 1.2 m.
+flume::Parameters biesel_flume()
+{
+    flume::Parameters p;
+    p.length = 3.5;
+    p.ramp = 1.0;
+    p.end = 5.5;
+    p.window_start = 2.5;
+    p.window_end = 5.5;
+    p.probes = { 0.4, 1.2 };
+    return p;
+}
+
 // A piston wave maker (examples/wave_flume.hpp; depth 0.2 m, period 1 s, stroke 4 cm, ramped
 // over 1 s; kh = 1.04, wavelength L = 1.21 m) against Biesel's transfer function H / S = 1.015:
 // the first harmonic of the surface elevation over t = 2.5-5.5 s at 0.4 m (0.33 L) and 1.2 m
@@ -407,13 +421,7 @@ TEST( DamBreak2D, FrontAgainstMartinMoyce )
 // height near it within 15%, and the numerical damping along the flume shrinks with dx.
 TEST( WaveMaker2D, PistonWaveHeightAgainstBiesel )
 {
-    flume::Parameters p;
-    p.length = 3.5;
-    p.ramp = 1.0;
-    p.end = 5.5;
-    p.window_start = 2.5;
-    p.window_end = 5.5;
-    p.probes = { 0.4, 1.2 };
+    flume::Parameters p = biesel_flume();
     double near[2], far[2];
     for ( int r = 0; r < 2; ++r )
     {
@@ -442,14 +450,8 @@ TEST( WaveMaker2D, PistonWaveHeightAgainstBiesel )
 // the same share next to the paddle, and the same damping along the flume, as the piston's.
 TEST( WaveMaker2D, FlapWaveHeightAgainstBiesel )
 {
-    flume::Parameters p;
+    flume::Parameters p = biesel_flume();
     p.flap = true;
-    p.length = 3.5;
-    p.ramp = 1.0;
-    p.end = 5.5;
-    p.window_start = 2.5;
-    p.window_end = 5.5;
-    p.probes = { 0.4, 1.2 };
     p.spacing = 0.01;
     const flume::Result result = flume::run<double>( p );
     ASSERT_FALSE( result.blown_up );

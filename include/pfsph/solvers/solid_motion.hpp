@@ -115,15 +115,8 @@ struct SolidMotion
                                  double ramp = 0, double start = 0,
                                  const axis_type& axis = axis_type{ { 0, 0, 1 } } )
     {
-        SolidMotion m;
-        m.phase = phase;
-        m.kind = Kind::rotation;
-        m.pivot = pivot;
+        SolidMotion m = turning( phase, Kind::rotation, pivot, angle, ramp, start, axis );
         m.angular_velocity = angular_velocity;
-        m.angle = angle;
-        m.ramp = ramp;
-        m.start = start;
-        m.axis = axis;
         return m;
     }
 
@@ -131,15 +124,8 @@ struct SolidMotion
                                 double start = 0, double ramp = 0,
                                 const axis_type& axis = axis_type{ { 0, 0, 1 } } )
     {
-        SolidMotion m;
-        m.phase = phase;
-        m.kind = Kind::rocking;
-        m.pivot = pivot;
-        m.angle = angle;
+        SolidMotion m = turning( phase, Kind::rocking, pivot, angle, ramp, start, axis );
         m.period = period;
-        m.start = start;
-        m.ramp = ramp;
-        m.axis = axis;
         return m;
     }
 
@@ -344,6 +330,21 @@ struct SolidMotion
     }
 
   private:
+    //! The fields the two rotating kinds share.
+    static SolidMotion turning( int phase, Kind kind, const vec_type& pivot, double angle,
+                                double ramp, double start, const axis_type& axis )
+    {
+        SolidMotion m;
+        m.phase = phase;
+        m.kind = kind;
+        m.pivot = pivot;
+        m.angle = angle;
+        m.ramp = ramp;
+        m.start = start;
+        m.axis = axis;
+        return m;
+    }
+
     //! A scalar coordinate of the motion and its time derivative.
     struct Profile
     {
