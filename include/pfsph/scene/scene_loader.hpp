@@ -135,7 +135,8 @@ inline MotionSpec read_motion( const SceneSpec& spec, const ObjectReader& phase 
         return m;
     }
     // rotation and rocking
-    auto read_axis = [&]( const ObjectReader& r ) {
+    // the keys rotation and rocking share: start, pivot, axis, ramp
+    auto read_turning = [&]( const ObjectReader& r ) {
         m.start = r.number( "start", any_number(), 0.0 );
         m.pivot = r.vector( "pivot", dim, any_number() );
         m.axis = r.vector( "axis", 3, any_number(), m.axis );
@@ -151,14 +152,14 @@ inline MotionSpec read_motion( const SceneSpec& spec, const ObjectReader& phase 
         const ObjectReader r(
             json, path, phase.source(),
             { "id", "start", "pivot", "axis", "angular_velocity", "ramp", "angle" } );
-        read_axis( r );
+        read_turning( r );
         m.angular_velocity = r.number( "angular_velocity", any_number() );
         m.angle = r.number( "angle", positive(), infinity );
         return m;
     }
     const ObjectReader r( json, path, phase.source(),
                           { "id", "start", "pivot", "axis", "angle", "period", "ramp" } );
-    read_axis( r );
+    read_turning( r );
     m.angle = r.number( "angle", non_negative() );
     m.period = r.number( "period", positive() );
     return m;
