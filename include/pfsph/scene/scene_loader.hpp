@@ -134,8 +134,7 @@ inline MotionSpec read_motion( const SceneSpec& spec, const ObjectReader& phase 
         m.ramp = r.number( "ramp", non_negative(), 0.0 );
         return m;
     }
-    // rotation and rocking
-    // the keys rotation and rocking share: start, pivot, axis, ramp
+    // rotation and rocking: the keys they share (start, pivot, axis, ramp)
     auto read_turning = [&]( const ObjectReader& r ) {
         m.start = r.number( "start", any_number(), 0.0 );
         m.pivot = r.vector( "pivot", dim, any_number() );
