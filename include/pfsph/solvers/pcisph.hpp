@@ -130,10 +130,10 @@ class PcisphSolver
         table_view fluid_coupling; //!< c_ab rho0_b V0: c_ij m_j of a fluid neighbour
         table_view solid_coupling; //!< c_aw rho0_a: times V_b gives c_ib m_b of a solid one
         vector_view normal;        //!< Akinci's n_i (surface_area_minimisation; empty otherwise)
-        //! Velocity of each solid particle in the viscous wall term, read when `moving_solids`:
+        //! Velocity of each solid particle in the viscous wall term, read when `solid_velocities`:
         //! the wall's own (PcisphConfig::solid_motions; zero for static phases) or, with
         //! WallVelocity::extrapolated, the fluid's mirrored about it.
-        bool moving_solids = false;
+        bool solid_velocities = false;
         vector_view solid_velocity;
 
         //! Total acceleration of fluid particle i in the current iteration.
@@ -413,6 +413,11 @@ class PcisphSolver
             _solid_velocity = vector_view( "pfsph::PcisphSolver::solid_velocity", ns );
             _poses = pose_view( "pfsph::PcisphSolver::poses", np );
             _poses_host = Kokkos::create_mirror_view( _poses );
+        }
+        if ( extrapolates_wall_velocity() )
+        {
+            _wall_velocity = vector_view( "pfsph::PcisphSolver::wall_velocity", ns );
+            _wall_weight = scalar_view( "pfsph::PcisphSolver::wall_weight", ns );
         }
 
         _time = 0;
@@ -805,7 +810,7 @@ class PcisphSolver
                     }
                     if ( visc_b > Scalar( 0 ) )
                     {
-                        const vec_type vib = c.moving_solids ? vi - c.solid_velocity( b ) : vi;
+                        const vec_type vib = c.solid_velocities ? vi - c.solid_velocity( b ) : vi;
                         a += g * ( visc_b * c.vb( b ) * dot( vib, d ) / ( r * r + eps ) );
                     }
                 } );
@@ -863,11 +868,6 @@ class PcisphSolver
     {
         ScopedRegion region( "pfsph::PcisphSolver::extrapolate_wall_velocity" );
         const int ns = _solid.count;
-        if ( int( _wall_velocity.extent( 0 ) ) < ns )
-        {
-            _wall_velocity = vector_view( "pfsph::PcisphSolver::wall_velocity", ns );
-            _wall_weight = scalar_view( "pfsph::PcisphSolver::wall_weight", ns );
-        }
         Kokkos::deep_copy( _space, _wall_velocity, vec_type::zero() );
         Kokkos::deep_copy( _space, _wall_weight, Scalar( 0 ) );
         const Context c = context();
@@ -1329,7 +1329,7 @@ class PcisphSolver
         c.fluid_coupling = _fluid_coupling;
         c.solid_coupling = _solid_coupling;
         c.normal = _normal;
-        c.moving_solids = !_config.solid_motions.empty() || extrapolates_wall_velocity();
+        c.solid_velocities = !_config.solid_motions.empty() || extrapolates_wall_velocity();
         c.solid_velocity = extrapolates_wall_velocity() ? _wall_velocity : _solid_velocity;
         return c;
     }

@@ -173,46 +173,20 @@ struct SolidMotion
     //! s(t): the translation (zero for the rotating kinds).
     vec_type displacement( double t ) const
     {
-        if ( kind == Kind::oscillation )
-            return amplitude * Scalar( sine( t ).value );
-        if ( kind != Kind::linear )
-            return vec_type::zero();
-        const double v = double( norm( velocity ) );
-        return v == 0 ? vec_type::zero() : velocity * Scalar( path( t, v, distance ).value / v );
+        return translation_base() * Scalar( travel( t ).value );
     }
 
     //! s'(t)
     vec_type velocity_at( double t ) const
     {
-        if ( kind == Kind::oscillation )
-            return amplitude * Scalar( sine( t ).rate );
-        if ( kind != Kind::linear )
-            return vec_type::zero();
-        const double v = double( norm( velocity ) );
-        return v == 0 ? vec_type::zero() : velocity * Scalar( path( t, v, distance ).rate / v );
+        return translation_base() * Scalar( travel( t ).rate );
     }
 
     //! theta(t), rad about `axis` (zero for the translating kinds).
-    double angle_at( double t ) const
-    {
-        if ( kind == Kind::rocking )
-            return angle * sine( t ).value;
-        if ( kind != Kind::rotation )
-            return 0;
-        return std::copysign( path( t, std::fabs( angular_velocity ), angle ).value,
-                              angular_velocity );
-    }
+    double angle_at( double t ) const { return turn( t ).value; }
 
     //! theta'(t), rad/s
-    double angular_velocity_at( double t ) const
-    {
-        if ( kind == Kind::rocking )
-            return angle * sine( t ).rate;
-        if ( kind != Kind::rotation )
-            return 0;
-        return std::copysign( path( t, std::fabs( angular_velocity ), angle ).rate,
-                              angular_velocity );
-    }
+    double angular_velocity_at( double t ) const { return turn( t ).rate; }
 
     //! R(t) = I + sin(theta) K + (1 - cos(theta)) K^2 (Rodrigues; the identity when the
     //! motion translates), evaluated in double.
@@ -350,6 +324,42 @@ struct SolidMotion
     {
         double value, rate;
     };
+
+    //! s(t) = translation_base() travel(t).value, s'(t) the same with .rate.
+    vec_type translation_base() const
+    {
+        return kind == Kind::oscillation ? amplitude
+               : kind == Kind::linear    ? velocity
+                                         : vec_type::zero();
+    }
+
+    //! The translation's coordinate: the sine of an oscillation, the path of a linear motion
+    //! in units of its speed (zero for a linear motion at rest and for the rotating kinds).
+    Profile travel( double t ) const
+    {
+        if ( kind == Kind::oscillation )
+            return sine( t );
+        const double v = double( norm( velocity ) );
+        if ( kind != Kind::linear || v == 0 )
+            return { 0, 0 };
+        const Profile q = path( t, v, distance );
+        return { q.value / v, q.rate / v };
+    }
+
+    //! theta(t) and theta'(t) (zero for the translating kinds).
+    Profile turn( double t ) const
+    {
+        if ( kind == Kind::rocking )
+        {
+            const Profile q = sine( t );
+            return { angle * q.value, angle * q.rate };
+        }
+        if ( kind != Kind::rotation )
+            return { 0, 0 };
+        const Profile q = path( t, std::fabs( angular_velocity ), angle );
+        return { std::copysign( q.value, angular_velocity ),
+                 std::copysign( q.rate, angular_velocity ) };
+    }
 
     double omega() const { return 2 * pi<double> / period; }
 
