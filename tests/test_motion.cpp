@@ -1,7 +1,9 @@
 //! Prescribed motion of solid phases (solvers/solid_motion.hpp): the kinematics of a motion,
 //! the solids' positions and neighbour rows after moving, a gate that holds a column until it
 //! is lifted, a no-slip plate that drags the fluid above it (and a free-slip one that does
-//! not), and rejection of invalid motions. 2D and 3D, double and float.
+//! not), and rejection of invalid motions. Floating bodies (solvers/floating_body.hpp): free
+//! flight, momentum exchanged with the fluid, Archimedes' draft, a tall box that capsizes and
+//! a wide one that rights itself, invalid bodies. 2D and 3D, double and float.
 
 #include "test_support.hpp"
 
@@ -685,6 +687,359 @@ TYPED_TEST( MotionTest, InvalidMotionsAreRejectedByName )
     expect_error(
         [&] { Solver<TypeParam> s( with( M::lifted( 7, axis<Dim, S>( 0, 1.0 ), 1.0 ) ), phases ); },
         "no such phase" );
+}
+
+//! A rigid body in empty space: its centre falls as semi-implicit Euler puts it (v_n = n g dt),
+//! its angular momentum stays what it was (3D: an asymmetric body spinning about a tilted
+//! axis, so its angular velocity wobbles) and its particles keep their distances.
+TYPED_TEST( MotionTest, FreeBodyFallsAndSpinsRigidly )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    const double dx = 0.01;
+    Layout<Dim, S> layout( dx );
+    int lo[3], hi[3];
+    bounds<Dim>( lo, hi, 20, 26, 20, 23, 40, 42 ); // 6 x (3 x) 2 particles
+    layout.solid( lo, hi, 2 );
+    auto config = config_for<Dim, S>( dx, 0.0, 1.0 );
+    config.dt_max = config.dt_min = S( 1e-3 );
+    pfsph::FloatingBody body;
+    body.phase = 2;
+    body.density = 700;
+    body.angular_velocity = Dim == 2 ? pfsph::Vec<3, double>{ { 0, 0, 3.0 } }
+                                     : pfsph::Vec<3, double>{ { 1.0, 2.0, 3.0 } };
+    config.floating_bodies.push_back( body );
+    Solver<TypeParam> solver( config, phases );
+    solver.set_particles( {}, {}, {}, layout.solid_x, layout.solid_phase );
+    const auto& state = solver.floating_bodies()[0];
+    const double mass = 700 * std::pow( dx, Dim ) * double( layout.solid_x.size() );
+    EXPECT_NEAR( state.mass, mass, ( std::is_same<S, float>::value ? 1e-6 : 1e-12 ) * mass );
+    const auto l0 = state.angular_momentum;
+    const double y0 = state.centre[Dim - 1];
+    const int steps = 200;
+    for ( int n = 0; n < steps; ++n )
+        ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+    const double dt = 1e-3, g = double( S( -9.81 ) );
+    const double dt_tol = std::is_same<S, float>::value ? 1e-7 : 1e-15; // dt in Scalar
+    EXPECT_NEAR( state.velocity[Dim - 1], steps * g * dt, 2 * steps * dt_tol * std::fabs( g ) );
+    EXPECT_NEAR( state.centre[Dim - 1], y0 + g * dt * dt * steps * ( steps + 1 ) / 2,
+                 0.2 * steps * steps * dt * dt_tol * std::fabs( g ) );
+    for ( int d = 0; d < 3; ++d )
+        EXPECT_NEAR( state.angular_momentum[d], l0[d], 1e-12 * norm( l0 ) );
+    // every particle where the pose puts it: distances to the first kept
+    const auto xb = pfsph_test::host_copy( solver.solid().x );
+    const auto x0 = pfsph_test::host_copy( solver.solid().x0 );
+    const double tol = std::is_same<S, float>::value ? 2e-6 : 1e-12;
+    for ( int b = 1; b < solver.solid().count; ++b )
+        EXPECT_NEAR( double( norm( xb( b ) - xb( 0 ) ) ), double( norm( x0( b ) - x0( 0 ) ) ),
+                     tol );
+    const double turned = Dim == 2 ? state.angle() : 0.0;
+    if ( Dim == 2 ) // 2D: theta = omega t
+    {
+        EXPECT_NEAR( turned, std::remainder( 3.0 * steps * dt, 2 * M_PI ), 1e-9 + steps * dt_tol );
+    }
+}
+
+//! A body moving through a fluid blob without gravity or walls: every impulse the fluid gets
+//! from the body, the body gets back (in its next step), so the total linear and angular
+//! momentum, the pending impulse included, stay what they were to round-off.
+TYPED_TEST( MotionTest, FluidAndBodyExchangeMomentumExactly )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    using vec3 = pfsph::Vec<3, double>;
+    const double dx = 0.01;
+    const int n = Dim == 2 ? 24 : 10;
+    Layout<Dim, S> layout( dx );
+    int lo[3], hi[3];
+    bounds<Dim>( lo, hi, 0, n, 0, n, 0, n );
+    layout.fluid( lo, hi );
+    bounds<Dim>( lo, hi, -8, -3, 2, n - 2, n / 2 + 2, n + 6 ); // off-centre: it turns too
+    layout.solid( lo, hi, 2 );
+    auto config = config_for<Dim, S>( dx, -0.3, 0.6 );
+    config.gravity = pfsph::Vec<Dim, S>::zero();
+    config.viscosity = S( 1e-4 );
+    config.boundary_viscosity = S( 1e-4 );
+    pfsph::FloatingBody body;
+    body.phase = 2;
+    body.density = 800;
+    body.velocity = vec3{ { 1.0, 0, 0 } };
+    config.floating_bodies.push_back( body );
+    Solver<TypeParam> solver( config, phases );
+    solver.set_particles( layout.fluid_x, layout.fluid_v, layout.fluid_phase, layout.solid_x,
+                          layout.solid_phase );
+    const auto& state = solver.floating_bodies()[0];
+    const double m = 1000 * double( solver.rest_volume() ); // a fluid particle's mass
+    auto cross = []( const vec3& a, const vec3& b ) {
+        return vec3{
+            { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] } };
+    };
+    // linear and angular momentum (about the origin) of fluid, body and pending impulse
+    auto totals = [&]( vec3& p, vec3& l ) {
+        p = l = vec3::zero();
+        const auto x = pfsph_test::host_copy( solver.fluid().x );
+        const auto v = pfsph_test::host_copy( solver.fluid().v );
+        for ( int i = 0; i < solver.fluid().count; ++i )
+        {
+            const vec3 xi = pfsph::FloatingBodyState::lift( x( i ), Dim );
+            const vec3 vi = pfsph::FloatingBodyState::lift( v( i ), Dim ) * m;
+            p += vi;
+            l += cross( xi, vi );
+        }
+        const vec3 j = ( state.force + state.contact_force ) * state.load_dt;
+        p += state.velocity * state.mass + j;
+        l += state.angular_momentum + cross( state.centre, state.velocity * state.mass ) +
+             ( state.torque + state.contact_torque ) * state.load_dt + cross( state.centre, j );
+    };
+    vec3 p0, l0, p, l;
+    totals( p0, l0 );
+    double most_force = 0;
+    while ( solver.time() < 0.08 )
+    {
+        ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+        most_force = std::max( most_force, norm( state.force ) );
+    }
+    ASSERT_EQ( solver.removed_total(), 0 );
+    totals( p, l );
+    const double p_scale = norm( p0 );                // the body's initial momentum
+    EXPECT_GT( most_force * 0.08, 0.2 * p_scale );    // the body did push the fluid
+    EXPECT_GT( norm( state.angular_velocity ), 0.5 ); // and turned
+    const double tol = std::is_same<S, float>::value ? 1e-4 : 1e-9;
+    for ( int d = 0; d < 3; ++d )
+    {
+        EXPECT_NEAR( p[d], p0[d], tol * p_scale ) << "momentum " << d;
+        EXPECT_NEAR( l[d], l0[d], tol * p_scale * 0.3 ) << "angular momentum " << d;
+    }
+}
+
+//! A 2D tank 60 dx wide, water 30 dx deep, walls 3 layers (to 60 dx high), and a box of
+//! w x h particles of `density` centred at (cx, cy) (in dx), tilted by `tilt` rad; the water
+//! the box overlaps is left out.
+template <class Scalar>
+struct FloatingTank
+{
+    using vec_type = pfsph::Vec<2, Scalar>;
+    std::vector<vec_type> fluid_x, fluid_v, solid_x;
+    std::vector<int> fluid_phase, solid_phase;
+    pfsph::PcisphConfig<2, Scalar> config;
+
+    FloatingTank( double density, int w, int h, double cx, double cy, double tilt )
+    {
+        const double dx = 0.01;
+        const double c = std::cos( tilt ), s = std::sin( tilt );
+        auto inside = [&]( double x, double y ) {
+            const double u = x - cx * dx, v = y - cy * dx;
+            return std::fabs( c * u + s * v ) < 0.5 * w * dx &&
+                   std::fabs( -s * u + c * v ) < 0.5 * h * dx;
+        };
+        for ( int i = 0; i < 60; ++i )
+            for ( int j = 0; j < 30; ++j )
+            {
+                const double x = ( i + 0.5 ) * dx, y = ( j + 0.5 ) * dx;
+                if ( inside( x, y ) )
+                    continue;
+                fluid_x.push_back( make_vec<2, Scalar>( x, y ) );
+                fluid_v.push_back( vec_type::zero() );
+                fluid_phase.push_back( 0 );
+            }
+        for ( int i = -3; i < 63; ++i )
+            for ( int j = -3; j < 60; ++j )
+                if ( i < 0 || i >= 60 || j < 0 )
+                {
+                    solid_x.push_back( make_vec<2, Scalar>( ( i + 0.5 ) * dx, ( j + 0.5 ) * dx ) );
+                    solid_phase.push_back( 1 );
+                }
+        for ( int i = 0; i < w; ++i )
+            for ( int j = 0; j < h; ++j )
+            {
+                const double u = ( i + 0.5 - 0.5 * w ) * dx, v = ( j + 0.5 - 0.5 * h ) * dx;
+                solid_x.push_back(
+                    make_vec<2, Scalar>( cx * dx + c * u - s * v, cy * dx + s * u + c * v ) );
+                solid_phase.push_back( 2 );
+            }
+        config = config_for<2, Scalar>( dx, -0.03, 0.6 );
+        config.domain_hi[0] = Scalar( 0.63 ); // the right wall's outer face
+        config.viscosity = Scalar( 1e-5 );
+        pfsph::FloatingBody body;
+        body.phase = 2;
+        body.density = density;
+        config.floating_bodies.push_back( body );
+    }
+};
+
+//! Boxes of 0.5 and 0.7 times the water's density, started where Archimedes puts them
+//! (the water they displace left out, so the level stays at 30 dx), keep that height on
+//! average and stay upright, with the extrapolated wall pressure; with Akinci's (the default)
+//! they float about 0.4 dx deeper (docs/SOLVER.md, floating bodies). 2D.
+TYPED_TEST( MotionTest, FloatingBoxKeepsArchimedesDraft )
+{
+    using S = typename TypeParam::scalar_type;
+    if ( TypeParam::dim != 2 )
+        GTEST_SKIP() << "2D";
+    for ( const double ratio : { 0.5, 0.7 } )
+    {
+        const double draft = 10 * ratio; // of a box 20 x 10 particles
+        FloatingTank<S> tank( 1000 * ratio, 20, 10, 30, 30 - draft + 5, 0.0 );
+        tank.config.boundary_pressure = pfsph::BoundaryPressure::extrapolated;
+        tank.config.local_gradient_normalisation = true;
+        tank.config.density_tolerance = S( 1e-3 );
+        pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
+        solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
+                              tank.solid_phase );
+        const auto& state = solver.floating_bodies()[0];
+        const double expected = ( 30 - draft + 5 ) * 0.01;
+        double sum = 0, most_tilt = 0;
+        int samples = 0;
+        while ( solver.time() < 1.5 )
+        {
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+            if ( solver.time() > 0.5 )
+            {
+                sum += state.centre[1];
+                ++samples;
+            }
+            most_tilt = std::max( most_tilt, std::fabs( state.angle() ) );
+        }
+        const double mean = sum / samples;
+        std::printf( "[ floating ] density ratio %.2f: mean centre - Archimedes %+.3f dx, "
+                     "largest tilt %.2f deg\n",
+                     ratio, ( mean - expected ) / 0.01, most_tilt * 180 / M_PI );
+        EXPECT_NEAR( mean, expected, 0.3 * 0.01 ) << "ratio " << ratio;
+        EXPECT_LT( most_tilt, 0.05 );
+        EXPECT_NEAR( state.centre[0], 0.30, 0.02 );
+        EXPECT_EQ( solver.removed_total(), 0 );
+    }
+}
+
+//! Metacentric stability: a box of half the water's density floats upright only if it is wider
+//! than sqrt(3/2) of its height. Started 10 degrees off upright, a tall box (10 x 20) capsizes
+//! to lie on its side and a wide one (20 x 10) rights itself. 2D.
+TYPED_TEST( MotionTest, TallBoxCapsizesWideBoxRightsItself )
+{
+    using S = typename TypeParam::scalar_type;
+    if ( TypeParam::dim != 2 )
+        GTEST_SKIP() << "2D";
+    const double tilt = 10 * M_PI / 180;
+    for ( const bool tall : { true, false } )
+    {
+        FloatingTank<S> tank( 500, tall ? 10 : 20, tall ? 20 : 10, 30, 30, tilt );
+        pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
+        solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
+                              tank.solid_phase );
+        const auto& state = solver.floating_bodies()[0];
+        while ( solver.time() < 2.0 )
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+        const double angle = ( tilt + state.angle() ) * 180 / M_PI; // from upright
+        std::printf( "[ floating ] %s box after 2 s: %.1f degrees from upright\n",
+                     tall ? "tall" : "wide", angle );
+        if ( tall )
+        {
+            EXPECT_GT( std::fabs( angle ), 70 );
+            EXPECT_LT( std::fabs( angle ), 110 );
+        }
+        else
+            EXPECT_LT( std::fabs( angle ), 4 );
+    }
+}
+
+//! Contact: a square box dropped into the empty tank rests on the floor, one lattice spacing
+//! above its top layer (to 0.2 dx; the spring-damper lets a resting body sink by about
+//! g dt^2 N / N_contact), upright. One of twice the water's density sinks in water and stops on
+//! the floor, never through it: it lands, bounces off the water it squeezes, turns, and settles
+//! on a face or on a particle of water trapped beneath (the path is chaotic: measured centres
+//! 4.86-5.70 dx, tilts 0-7 degrees off a face at 2.5 s). 2D.
+TYPED_TEST( MotionTest, SinkingBoxRestsOnTheFloor )
+{
+    using S = typename TypeParam::scalar_type;
+    if ( TypeParam::dim != 2 )
+        GTEST_SKIP() << "2D";
+    for ( const bool water : { true, false } )
+    {
+        FloatingTank<S> tank( 2000, 10, 10, 30, 20, 0.0 );
+        if ( !water )
+            tank.fluid_x.clear(), tank.fluid_v.clear(), tank.fluid_phase.clear();
+        pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
+        solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
+                              tank.solid_phase );
+        const auto& state = solver.floating_bodies()[0];
+        while ( solver.time() < 2.5 )
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+        // bottom row at 0.5 dx above the floor's top layer (-0.5 dx): centre at 5 dx
+        std::printf( "[ floating ] heavy box %s: centre %.3f dx above the floor (5 at contact), "
+                     "speed %.2e m/s, tilt %.2f deg\n",
+                     water ? "in water" : "in air", state.centre[1] / 0.01, norm( state.velocity ),
+                     state.angle() * 180 / M_PI );
+        EXPECT_EQ( solver.removed_total(), 0 );
+        if ( water )
+        {
+            EXPECT_GT( state.centre[1], 0.048 ); // not through the floor
+            EXPECT_LT( state.centre[1], 0.065 ); // down, at most a trapped particle beneath
+            EXPECT_LT( norm( state.velocity ), 0.05 );
+            continue;
+        }
+        EXPECT_NEAR( state.centre[1], 0.05, 0.2 * 0.01 );
+        EXPECT_LT( norm( state.velocity ), 1e-3 );
+        EXPECT_LT( std::fabs( state.angle() ), 1e-3 );
+    }
+}
+
+TYPED_TEST( MotionTest, InvalidFloatingBodiesAreRejectedByName )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    auto expect_error = []( auto&& make, const std::string& needle ) {
+        try
+        {
+            make();
+            ADD_FAILURE() << "no error; expected one naming \"" << needle << "\"";
+        }
+        catch ( const std::invalid_argument& e )
+        {
+            EXPECT_NE( std::string( e.what() ).find( needle ), std::string::npos ) << e.what();
+        }
+    };
+    auto with = [&]( int phase, double density ) {
+        auto c = config_for<Dim, S>( 0.01, 0.0, 1.0 );
+        pfsph::FloatingBody b;
+        b.phase = phase;
+        b.density = density;
+        c.floating_bodies.push_back( b );
+        return c;
+    };
+    expect_error( [&] { with( 2, -1.0 ).validate(); }, "density" );
+    expect_error( [&] { with( 2, std::nan( "" ) ).validate(); }, "density" );
+    expect_error( [&] { with( -1, 500.0 ).validate(); }, "phase must be >= 0" );
+    expect_error(
+        [&] {
+            auto c = with( 2, 500.0 );
+            c.floating_bodies.push_back( c.floating_bodies[0] );
+            c.validate();
+        },
+        "two floating_bodies for phase 2" );
+    expect_error(
+        [&] {
+            auto c = with( 2, 500.0 );
+            c.solid_motions.push_back(
+                Motion<TypeParam>::lifted( 2, axis<Dim, S>( 0, 1.0 ), 1.0 ) );
+            c.validate();
+        },
+        "has a solid_motion and is a floating body" );
+    if ( Dim == 2 )
+        expect_error(
+            [&] {
+                auto c = with( 2, 500.0 );
+                c.floating_bodies[0].angular_velocity[0] = 1;
+                c.validate();
+            },
+            "angular_velocity only z" );
+    expect_error( [&] { Solver<TypeParam> s( with( 0, 500.0 ), phases ); }, "\"water\", a fluid" );
+    expect_error( [&] { Solver<TypeParam> s( with( 7, 500.0 ), phases ); }, "no such phase" );
+    expect_error(
+        [&] {
+            Solver<TypeParam> s( with( 2, 500.0 ), phases );
+            s.set_particles( {}, {}, {}, { pfsph::Vec<Dim, S>::zero() }, { 1 } );
+        },
+        "floating body phase 2 (\"gate\") has no particles" );
 }
 
 } // namespace

@@ -531,6 +531,48 @@ TEST( Runner, RotatingSolidsAreWrittenWhereTheyTurn )
     EXPECT_EQ( left_arm( frames.back() ), 12 );
 }
 
+// A floating box dropped from above the water: bodies.csv has a row per output time with the
+// named columns, and the box falls freely (y = y0 - g t^2 / 2 to 1 mm) until it meets water;
+// its solids are written at every output time.
+TEST( Runner, FloatingBodyIsWrittenToBodiesCsv )
+{
+    const fs::path dir = scratch( "floating" );
+    json scene = tiny_scene();
+    scene["phases"].push_back(
+        json::parse( R"({ "name": "box", "kind": "solid", "floating": { "density": 500.0 } })" ) );
+    scene["solid_blocks"].push_back( json::parse(
+        R"({ "phase": "box", "box": { "min": [0.18, 0.15], "max": [0.24, 0.18] } })" ) );
+    const RunResult result = run( dir, scene, dir / "out" );
+    ASSERT_EQ( result.code, pfsph::io::exit_done ) << result.messages;
+    std::istringstream csv( read_text( dir / "out" / "bodies.csv" ) );
+    std::string line;
+    ASSERT_TRUE( std::getline( csv, line ) );
+    EXPECT_EQ( line, "time,phase,centre_x,centre_y,velocity_x,velocity_y,angle,angular_velocity_z,"
+                     "torque_z,force_x,force_y" );
+    std::vector<std::vector<double>> rows;
+    while ( std::getline( csv, line ) )
+    {
+        std::vector<double> row;
+        std::istringstream cells( line );
+        std::string cell;
+        while ( std::getline( cells, cell, ',' ) )
+            row.push_back( std::stod( cell ) );
+        ASSERT_EQ( row.size(), 11u ) << line;
+        rows.push_back( row );
+    }
+    ASSERT_EQ( rows.size(), 5u ); // 0, 2.5, 5, 7.5, 10 ms
+    for ( const auto& row : rows )
+    {
+        EXPECT_EQ( row[1], 2.0 ); // the box's phase index
+        EXPECT_NEAR( row[3], 0.165 - 0.5 * 9.81 * row[0] * row[0], 1e-3 ) << "t = " << row[0];
+        EXPECT_NEAR( row[2], 0.21, 1e-9 );
+    }
+    std::size_t frames = 0;
+    for ( const std::string& name : listing( dir / "out" ) )
+        frames += name.rfind( "solids_", 0 ) == 0;
+    EXPECT_EQ( frames, 5u );
+}
+
 //! The tiny tank with a second fluid phase `name` (rest density `density`) beside water; only
 //! the water block (x in [0, 0.1], y in [0, 0.15]): the test adds the second fluid's block.
 json tiny_two_fluid_scene( const std::string& name, double density )

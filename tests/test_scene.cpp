@@ -631,6 +631,43 @@ TEST_P( SceneTest, SolidMotion )
     expect_error( scene, "phases[0].motion", "only a solid phase" );
 }
 
+TEST_P( SceneTest, FloatingBody )
+{
+    json scene = base_scene( dim() );
+    scene["phases"][1]["floating"] = { { "density", 500.0 } };
+    pfsph::SceneSpec spec = pfsph::parse_scene( scene, source );
+    ASSERT_TRUE( spec.phases[1].floating.has_value() );
+    EXPECT_EQ( spec.phases[1].floating->density, 500.0 );
+    EXPECT_EQ( spec.phases[1].floating->velocity, std::vector<double>( dim(), 0.0 ) );
+    EXPECT_EQ( spec.phases[1].floating->angular_velocity, std::vector<double>( 3, 0.0 ) );
+    EXPECT_FALSE( spec.phases[0].floating.has_value() );
+    scene["phases"][1]["floating"]["velocity"] = vec( 0.5 );
+    scene["phases"][1]["floating"]["angular_velocity"] = json{ 0.0, 0.0, 2.0 };
+    spec = pfsph::parse_scene( scene, source );
+    EXPECT_EQ( spec.phases[1].floating->velocity, std::vector<double>( dim(), 0.5 ) );
+    EXPECT_EQ( spec.phases[1].floating->angular_velocity[2], 2.0 );
+    scene["phases"][1]["floating"]["angular_velocity"] = json{ 1.0, 0.0, 2.0 };
+    if ( dim() == 2 )
+        expect_error( scene, "phases[1].floating.angular_velocity", "[0, 0, w] in 2D" );
+    else
+        EXPECT_EQ( pfsph::parse_scene( scene, source ).phases[1].floating->angular_velocity[0],
+                   1.0 );
+
+    // errors name the field
+    scene["phases"][1]["floating"] = { { "density", 0.0 } };
+    expect_error( scene, "phases[1].floating.density", "positive number" );
+    scene["phases"][1]["floating"] = json::object();
+    expect_error( scene, "phases[1].floating.density", "required field missing" );
+    scene["phases"][1]["floating"] = { { "density", 500.0 }, { "mass", 1.0 } };
+    expect_error( scene, "phases[1].floating.mass", "unknown" );
+    scene["phases"][1]["floating"] = { { "density", 500.0 } };
+    scene["phases"][1]["motion"] = { { "id", "linear" }, { "velocity", vec( 1.0 ) } };
+    expect_error( scene, "phases[1].floating", "not both" );
+    scene = base_scene( dim() );
+    scene["phases"][0]["floating"] = { { "density", 500.0 } };
+    expect_error( scene, "phases[0].floating", "only a solid phase can float" );
+}
+
 TEST_P( SceneTest, GeometryAndTimeErrors )
 {
     json scene = base_scene( dim() );

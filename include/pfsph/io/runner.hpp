@@ -9,11 +9,13 @@
 //! Outputs in the run's directory:
 //! - `particles.pvd` + `particles_NNNNNN.vtu`: fluid particles at every output time (velocity,
 //!   pressure in Pa, density in kg/m^3, phase), `solids.vtu`: the solid particles at the start
-//!   (phase, boundary volume); with moving solids (a phase's `motion`) also `solids.pvd` +
+//!   (phase, boundary volume); with moving solids (a phase's `motion` or `floating`) also
+//!   `solids.pvd` +
 //!   `solids_NNNNNN.vtu` at every output time;
 //! - `frame_NNNNNN.png` (2D; 3D: a side view along the second axis), fluid coloured by speed
 //!   on a fixed scale from 0 to the free-fall speed of the initial fluid height, solids grey;
 //! - `diagnostics.csv` (columns in diagnostics.hpp), a row at every output time and at the end;
+//!   with floating bodies also `bodies.csv` (runner's body_columns()), a row per body;
 //! - `summary.json`: scene, dimension, precision, models, particles, steps, wall time, ms/step,
 //!   final time, status;
 //! - `blowup.txt` if the run blew up: it stops at the first blown-up step (or non-finite
@@ -199,6 +201,19 @@ PcisphConfig<Dim, Scalar> pcisph_config( const SceneSpec& spec )
     config.particle_shifting = Scalar( spec.solver.particle_shifting );
     for ( std::size_t p = 0; p < spec.phases.size(); ++p )
     {
+        if ( spec.phases[p].floating )
+        {
+            const FloatingSpec& f = *spec.phases[p].floating;
+            FloatingBody body;
+            body.phase = static_cast<int>( p );
+            body.density = f.density;
+            for ( std::size_t d = 0; d < 3; ++d )
+            {
+                body.velocity[d] = d < f.velocity.size() ? f.velocity[d] : 0.0;
+                body.angular_velocity[d] = f.angular_velocity[d];
+            }
+            config.floating_bodies.push_back( body );
+        }
         if ( !spec.phases[p].motion )
             continue;
         using motion_type = SolidMotion<Dim, Scalar>;
@@ -419,7 +434,7 @@ class SceneRun
         {
             _series.emplace( dir, "particles" );
             write_solids( dir / "solids.vtu" );
-            if ( !_solver.config().solid_motions.empty() )
+            if ( _solver.moves_solids() )
                 _solid_series.emplace( dir, "solids" );
         }
         if ( _spec.output.csv )
@@ -427,6 +442,8 @@ class SceneRun
                           diagnostics_columns( Dim, _fluid_names, _tracked_names, _film_names,
                                                !_emitters.empty(),
                                                _spec.output.interaction_energy ) );
+        if ( _spec.output.csv && !_solver.floating_bodies().empty() )
+            _bodies_csv.emplace( dir / "bodies.csv", body_columns() );
 
         ProgressDisplay progress( _out, mode );
         const double end = _spec.time.end;
@@ -502,6 +519,7 @@ class SceneRun
         if ( blown_up )
             write_blowup( dir / "blowup.txt", failure, report );
         _csv.reset();
+        _bodies_csv.reset();
         write_summary( dir / run_summary_file, blown_up ? "blown_up" : "ok", wall );
         directory.commit();
         if ( blown_up )
@@ -756,9 +774,57 @@ class SceneRun
         if ( _csv )
             _csv->write_row( diagnostics_values( Dim, row, !_emitters.empty(),
                                                  _spec.output.interaction_energy ) );
+        if ( _bodies_csv )
+            for ( std::size_t k = 0; k < _solver.floating_bodies().size(); ++k )
+                _bodies_csv->write_row( body_values( time, k ) );
         ++_frames;
         _last_frame_time = time;
         return "";
+    }
+
+    //! Columns of bodies.csv: a row per floating body and output time (the phase by its index;
+    //! centre of mass, its velocity, the angle turned about z in 2D or the rotation matrix's
+    //! rows in 3D, angular velocity, the fluid's force and torque of the last step).
+    static std::vector<std::string> body_columns()
+    {
+        std::vector<std::string> c = { "time", "phase" };
+        const char* axes = "xyz";
+        for ( const char* what : { "centre_", "velocity_" } )
+            for ( int d = 0; d < Dim; ++d )
+                c.push_back( what + std::string( 1, axes[d] ) );
+        if ( Dim == 2 )
+            c.push_back( "angle" );
+        else
+            for ( int a = 0; a < 3; ++a )
+                for ( int b = 0; b < 3; ++b )
+                    c.push_back( "rotation_" + std::to_string( a ) + std::to_string( b ) );
+        for ( const char* what : { "angular_velocity_", "torque_" } )
+            for ( int d = Dim == 2 ? 2 : 0; d < 3; ++d )
+                c.push_back( what + std::string( 1, axes[d] ) );
+        for ( int d = 0; d < Dim; ++d )
+            c.push_back( "force_" + std::string( 1, axes[d] ) );
+        return c;
+    }
+
+    std::vector<double> body_values( const double time, const std::size_t k ) const
+    {
+        const FloatingBodyState& b = _solver.floating_bodies()[k];
+        std::vector<double> v = { time, double( _solver.config().floating_bodies[k].phase ) };
+        for ( const auto* what : { &b.centre, &b.velocity } )
+            for ( int d = 0; d < Dim; ++d )
+                v.push_back( ( *what )[d] );
+        if ( Dim == 2 )
+            v.push_back( b.angle() );
+        else
+            for ( int r = 0; r < 3; ++r )
+                for ( int c = 0; c < 3; ++c )
+                    v.push_back( b.rotation( r, c ) );
+        for ( const auto* what : { &b.angular_velocity, &b.torque } )
+            for ( int d = Dim == 2 ? 2 : 0; d < 3; ++d )
+                v.push_back( ( *what )[d] );
+        for ( int d = 0; d < Dim; ++d )
+            v.push_back( b.force[d] );
+        return v;
     }
 
     //! The solids into `path`, or (no path) as the next frame of the moving solids' series.
@@ -786,7 +852,7 @@ class SceneRun
             write_vtu( *path, Dim, n, at, arrays );
         else
             _solid_series->write_frame( time, Dim, n, at, arrays );
-        if ( !_solver.config().solid_motions.empty() )
+        if ( _solver.moves_solids() )
             picture_solids( positions );
     }
 
@@ -988,6 +1054,7 @@ class SceneRun
     std::optional<VtkSeries> _series;
     std::optional<VtkSeries> _solid_series; //!< moving solids only
     std::optional<CsvWriter> _csv;
+    std::optional<CsvWriter> _bodies_csv; //!< bodies.csv (with floating bodies)
     long long _steps = 0;
     long long _iterations = 0;
     long long _unconverged = 0;

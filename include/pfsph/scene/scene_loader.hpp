@@ -164,6 +164,22 @@ inline MotionSpec read_motion( const SceneSpec& spec, const ObjectReader& phase 
     return m;
 }
 
+//! `"floating"` of a solid phase.
+inline FloatingSpec read_floating( const SceneSpec& spec, const ObjectReader& phase )
+{
+    const ObjectReader r( phase.json().at( "floating" ), phase.child_path( "floating" ),
+                          phase.source(), { "density", "velocity", "angular_velocity" } );
+    FloatingSpec f;
+    const std::size_t dim = static_cast<std::size_t>( spec.dim );
+    f.density = r.number( "density", positive() );
+    f.velocity = r.vector( "velocity", dim, any_number(), std::vector<double>( dim, 0.0 ) );
+    f.angular_velocity =
+        r.vector( "angular_velocity", 3, any_number(), std::vector<double>( 3, 0.0 ) );
+    if ( dim == 2 && ( f.angular_velocity[0] != 0 || f.angular_velocity[1] != 0 ) )
+        r.fail( "angular_velocity", "expected [0, 0, w] in 2D (a turn about z)" );
+    return f;
+}
+
 inline void read_phases( SceneSpec& spec, const ObjectReader& root )
 {
     const nlohmann::json& phases = root.array( "phases" );
@@ -172,7 +188,7 @@ inline void read_phases( SceneSpec& spec, const ObjectReader& root )
     for ( std::size_t p = 0; p < phases.size(); ++p )
     {
         ObjectReader reader( phases[p], "phases[" + std::to_string( p ) + "]", root.source(),
-                             { "name", "kind", "rest_density", "motion" } );
+                             { "name", "kind", "rest_density", "motion", "floating" } );
         PhaseSpec phase;
         phase.name = reader.string( "name" );
         for ( char c : phase.name )
@@ -193,6 +209,16 @@ inline void read_phases( SceneSpec& spec, const ObjectReader& root )
                 reader.fail( "motion", "only a solid phase can have a prescribed motion; \"" +
                                            phase.name + "\" is a fluid" );
             phase.motion = read_motion( spec, reader );
+        }
+        if ( reader.has( "floating" ) )
+        {
+            if ( phase.is_fluid() )
+                reader.fail( "floating",
+                             "only a solid phase can float; \"" + phase.name + "\" is a fluid" );
+            if ( phase.motion )
+                reader.fail( "floating", "a phase has either a prescribed \"motion\" or is "
+                                         "\"floating\", not both" );
+            phase.floating = read_floating( spec, reader );
         }
         spec.phases.push_back( phase );
     }

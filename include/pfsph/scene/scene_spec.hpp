@@ -65,6 +65,16 @@ struct MotionSpec
     double angle = 0.0;
 };
 
+//! A solid phase that the fluid moves (pfsph::FloatingBody): a rigid body of `density`, its
+//! mass and inertia from its particles (a body filled with particles on the lattice), starting
+//! at `velocity` and `angular_velocity`.
+struct FloatingSpec
+{
+    double density = 0.0;                 //!< kg/m^dim of the body's material, > 0
+    std::vector<double> velocity;         //!< m/s, dim components (default zero)
+    std::vector<double> angular_velocity; //!< rad/s, 3 components (2D: [0, 0, w]; default zero)
+};
+
 //! One phase (material). Phases are referred to by index into `SceneSpec::phases`.
 struct PhaseSpec
 {
@@ -72,6 +82,7 @@ struct PhaseSpec
     std::string kind;                 //!< "fluid" | "solid"
     double rest_density = 0.0;        //!< kg/m^dim; > 0 for fluids; 0 for a solid that gives none
     std::optional<MotionSpec> motion; //!< solids only: moved by a prescribed motion
+    std::optional<FloatingSpec> floating; //!< solids only: moved by the fluid (not with motion)
 
     bool is_fluid() const { return kind == "fluid"; }
 };

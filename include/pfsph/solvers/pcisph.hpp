@@ -152,6 +152,44 @@ class PcisphSolver
             return interaction_pass<false>( i, xi, pos, unused );
         }
 
+        //! The acceleration cm f(r) d / r of one pair (d = x_i - x_j, r = |d| > 0, cm = c_ij m_j).
+        KOKKOS_INLINE_FUNCTION vec_type pair_acceleration( const vec_type& d, const Scalar r,
+                                                           const Scalar cm ) const
+        {
+            return d * ( cm * Force::shape( r, H ) / r );
+        }
+
+        //! The boundary part of fluid particle i's pressure acceleration from its k-th solid
+        //! neighbour b, before wall_pressure_scale(): V_b grad W_ib (Akinci et al. 2012) or, with
+        //! BoundaryPressure::extrapolated, V_b (p_i / theta_i^2 + p_b) grad W_ib
+        //! (pi_ = p_i / theta_i^2).
+        KOKKOS_INLINE_FUNCTION vec_type wall_pressure_term( const int i, const int k, const int b,
+                                                            const vec_type& xi,
+                                                            const Scalar pi_ ) const
+        {
+            const vec_type g = start_gradient( solid_grad, xb, i, k, b, xi );
+            return extrapolate ? g * ( vb( b ) * ( pi_ + solid_pressure( b ) ) ) : g * vb( b );
+        }
+
+        //! The factor of the summed wall_pressure_term()s: -(p_i / theta_i^2) / (gamma_i rho0_i),
+        //! or -1 / (gamma_i rho0_i) when the terms carry the pressures.
+        KOKKOS_INLINE_FUNCTION Scalar wall_pressure_scale( const Scalar pi_, const Scalar inv_gi,
+                                                           const Scalar rho0 ) const
+        {
+            return ( extrapolate ? Scalar( 1 ) : pi_ ) * ( -inv_gi / rho0 );
+        }
+
+        //! The viscous wall term of fluid particle i (velocity vi) from solid neighbour b
+        //! (d = x_i - x_b, r = |d|, g = grad W_ib, visc_b = 2 (Dim + 2) nu_b, eps = 0.01 h^2).
+        KOKKOS_INLINE_FUNCTION vec_type viscous_wall_term( const vec_type& g, const vec_type& d,
+                                                           const Scalar r, const vec_type& vi,
+                                                           const int b, const Scalar visc_b,
+                                                           const Scalar eps ) const
+        {
+            const vec_type vib = solid_velocities ? vi - solid_velocity( b ) : vi;
+            return g * ( visc_b * vb( b ) * dot( vib, d ) / ( r * r + eps ) );
+        }
+
         //! grad W_ij at the start positions of i (at xi) and its k-th near neighbour j, read
         //! from `stored` (fluid_grad or solid_grad) or evaluated from `pos` (x or xb).
         template <class Positions>
@@ -198,7 +236,7 @@ class PcisphSolver
                            if ( Density )
                                theta += vol * w.value( r );
                            if ( r > Scalar( 0 ) )
-                               a += d * ( cm * Force::shape( r, H ) / r );
+                               a += pair_acceleration( d, r, cm );
                        } );
             return a;
         }
@@ -260,6 +298,14 @@ class PcisphSolver
                     ( m.phase >= 0 && m.phase < np ? " (\"" + phases[m.phase].name + "\", a fluid)"
                                                    : std::string( " (no such phase)" ) ) +
                     ": only a solid phase can be moved" );
+        for ( const auto& body : _config.floating_bodies )
+            if ( body.phase >= np || phases[body.phase].fluid )
+                throw std::invalid_argument(
+                    "pfsph::PcisphSolver: floating_bodies names phase " +
+                    std::to_string( body.phase ) +
+                    ( body.phase < np ? " (\"" + phases[body.phase].name + "\", a fluid)"
+                                      : std::string( " (no such phase)" ) ) +
+                    ": only a solid phase can float" );
 
         _h = _config.support();
         _H = large_radius_needed ? _config.interaction_radius_factor * _h : _h;
@@ -332,6 +378,24 @@ class PcisphSolver
                                              std::to_string( solid_phase[i] ) +
                                              ", which is not a solid phase" );
 
+        // Floating bodies: mass, centre and inertia from their particles (the fluid moves them
+        // anywhere in the domain, which the grid covers; outside it they drop out of the search).
+        _bodies.clear();
+        for ( const auto& body : _config.floating_bodies )
+        {
+            std::vector<vec_type> own;
+            for ( int i = 0; i < ns; ++i )
+                if ( solid_phase[i] == body.phase )
+                    own.push_back( solid_x[i] );
+            if ( own.empty() )
+                throw std::invalid_argument(
+                    "pfsph::PcisphSolver::set_particles: floating body phase " +
+                    std::to_string( body.phase ) + " (\"" + _phases[body.phase].name +
+                    "\") has no particles" );
+            _bodies.push_back(
+                FloatingBodyState::start( body, own, Dim, double( _config.spacing ) ) );
+        }
+
         // The grid covers the domain and every solid particle, moving ones wherever their
         // motion takes them (to the end of a finite path, within a rotation's circle).
         std::vector<int> motion_of( np, -1 );
@@ -395,7 +459,7 @@ class PcisphSolver
             Kokkos::deep_copy( unsorted.x, x );
             Kokkos::deep_copy( unsorted.phase, ph );
         }
-        const bool moving = !_config.solid_motions.empty();
+        const bool moving = moves_solids();
         _solid = solid_type( ns, "pfsph::solid", moving );
         if ( _config.boundary_pressure == BoundaryPressure::extrapolated )
         {
@@ -473,7 +537,7 @@ class PcisphSolver
         report.dt = double( dt );
 
         report.removed = timed( _times.neighbours, [&] {
-            if ( !_config.solid_motions.empty() )
+            if ( moves_solids() )
                 move_solids( dt );
             return update_neighbours();
         } );
@@ -541,6 +605,8 @@ class PcisphSolver
             if ( converged || iteration >= _config.max_iterations )
                 break;
         }
+        if ( !_bodies.empty() )
+            measure_body_loads( dt );
         timed( _times.integrate, [&] {
             integrate( dt );
             if ( _config.particle_shifting > Scalar( 0 ) )
@@ -556,14 +622,20 @@ class PcisphSolver
         report.max_speed = double( _max_speed );
         report.max_acceleration = double( _max_acceleration );
         _time += double( dt );
-        const bool finite = _state_finite && is_finite( _max_speed );
-        const bool unresolvable = _max_speed * _config.dt_min > _config.spacing;
+        Scalar body_speed = Scalar( 0 );
+        for ( const auto& body : _bodies )
+            body_speed = pfsph::max( body_speed, Scalar( body.max_speed() ) );
+        const bool finite = _state_finite && is_finite( _max_speed ) && is_finite( body_speed );
+        const bool unresolvable =
+            pfsph::max( _max_speed, body_speed ) * _config.dt_min > _config.spacing;
         if ( !finite || unresolvable )
         {
             report.status = StepReport::Status::blown_up;
-            report.reason = !finite ? "non-finite position or velocity"
-                                    : "max speed " + std::to_string( double( _max_speed ) ) +
-                                          " m/s moves more than dx in dt_min";
+            report.reason =
+                !finite ? "non-finite position or velocity"
+                        : "max speed " +
+                              std::to_string( double( pfsph::max( _max_speed, body_speed ) ) ) +
+                              " m/s moves more than dx in dt_min";
         }
         Kokkos::Profiling::popRegion();
         return report;
@@ -584,6 +656,8 @@ class PcisphSolver
         for ( std::size_t k = 0; k < _motion_radius.size(); ++k )
             speed = pfsph::max( speed,
                                 Scalar( _config.solid_motions[k].max_speed( _motion_radius[k] ) ) );
+        for ( const auto& body : _bodies )
+            speed = pfsph::max( speed, Scalar( body.max_speed() ) );
         if ( speed > Scalar( 0 ) )
             dt = pfsph::min( dt, _config.cfl * _config.spacing / speed );
         // The free-fall speed over the fluid's height, sqrt(2 |g| H): a resting tank has no
@@ -624,6 +698,170 @@ class PcisphSolver
                             pfsph::max( n, have_n ), pfsph::max( columns + columns / 8, have_c ) );
     }
 
+    //! Adds the force f acting at `arm` from a body's centre, and its torque, to the body's six
+    //! load sums (three components whatever the dimension).
+    KOKKOS_INLINE_FUNCTION static void add_load( const vec_type& f, const vec_type& arm, double& fx,
+                                                 double& fy, double& fz, double& tx, double& ty,
+                                                 double& tz )
+    {
+        const double f2 = Dim == 3 ? double( f[Dim - 1] ) : 0.0;
+        const double r2 = Dim == 3 ? double( arm[Dim - 1] ) : 0.0;
+        fx += double( f[0] );
+        fy += double( f[1] );
+        fz += f2;
+        tx += double( arm[1] ) * f2 - r2 * double( f[1] );
+        ty += r2 * double( f[0] ) - double( arm[0] ) * f2;
+        tz += double( arm[0] ) * double( f[1] ) - double( arm[1] ) * double( f[0] );
+    }
+
+    //! True when some solid phase moves (solid_motions or floating_bodies).
+    bool moves_solids() const
+    {
+        return !_config.solid_motions.empty() || !_config.floating_bodies.empty();
+    }
+
+    //! The fluid's loads on each floating body at this step's pressures (over `dt`): the reverse of
+    //! the pressure, viscous wall and pair accelerations that the body's particles give the fluid
+    //! (times the fluid particles' masses), summed with their torques about the body's centre.
+    //! The pair forces are taken at the start positions and without the anisotropic filter.
+    //! One reduction over the fluid's solid rows per body.
+    void measure_body_loads( const Scalar dt )
+    {
+        ScopedRegion region( "pfsph::PcisphSolver::measure_body_loads" );
+        const Context c = context();
+        const Scalar visc_b = Scalar( 2 * ( Dim + 2 ) ) * c.boundary_viscosity;
+        const Scalar eps = Scalar( 0.01 ) * c.h * c.h;
+        const Scalar inv_gamma = Scalar( 1 ) / _gradient_normalisation;
+        const bool local_gamma = _config.local_gradient_normalisation;
+        for ( std::size_t k = 0; k < _bodies.size(); ++k )
+        {
+            FloatingBodyState& body = _bodies[k];
+            const int phase = _config.floating_bodies[k].phase;
+            vec_type centre;
+            for ( int d = 0; d < Dim; ++d )
+                centre[d] = Scalar( body.centre[d] );
+            double load[6] = { 0, 0, 0, 0, 0, 0 };
+            Kokkos::parallel_reduce(
+                "pfsph::PcisphSolver::measure_body_loads", fluid_range(),
+                KOKKOS_LAMBDA( const int i, double& fx, double& fy, double& fz, double& tx,
+                               double& ty, double& tz ) PFSPH_INLINE_CALLS {
+                    const vec_type xi = c.x( i );
+                    const vec_type vi = c.v( i );
+                    const int pi = c.phase( i );
+                    const Scalar rho0 = c.rest_density( pi );
+                    const Scalar ti = c.density( i );
+                    const Scalar pi_ = c.p( i ) / ( ti * ti );
+                    const Scalar inv_gi = local_gamma ? c.inv_gamma_i( i ) : inv_gamma;
+                    const Scalar scale = c.wall_pressure_scale( pi_, inv_gi, rho0 );
+                    const Scalar mass = rho0 * c.v0;
+                    // The body's share: -m_i a_ib at x_b, torque (x_b - centre) x f.
+                    const auto add = [&]( const int b, const vec_type& a ) {
+                        add_load( a * ( -mass ), c.xb( b ) - centre, fx, fy, fz, tx, ty, tz );
+                    };
+                    c.solid_rows.for_near_slots( i, [&]( const int kk, const int b ) {
+                        if ( c.phase_b( b ) != phase )
+                            return;
+                        vec_type a = c.wall_pressure_term( i, kk, b, xi, pi_ ) * scale;
+                        if ( visc_b > Scalar( 0 ) )
+                        {
+                            const vec_type d = xi - c.xb( b );
+                            a += c.viscous_wall_term(
+                                c.start_gradient( c.solid_grad, c.xb, i, kk, b, xi ), d, norm( d ),
+                                vi, b, visc_b, eps );
+                        }
+                        add( b, a );
+                    } );
+                    if ( Force::enabled )
+                        c.solid_rows.for_all( i, [&]( const int b ) {
+                            if ( c.phase_b( b ) != phase )
+                                return;
+                            const vec_type d = xi - c.xb( b );
+                            const Scalar r = norm( d );
+                            if ( r > Scalar( 0 ) )
+                                add( b, c.pair_acceleration(
+                                            d, r, c.solid_coupling( pi, phase ) * c.vb( b ) ) );
+                        } );
+                },
+                Kokkos::Sum<double>( load[0] ), Kokkos::Sum<double>( load[1] ),
+                Kokkos::Sum<double>( load[2] ), Kokkos::Sum<double>( load[3] ),
+                Kokkos::Sum<double>( load[4] ), Kokkos::Sum<double>( load[5] ) );
+            for ( int d = 0; d < 3; ++d )
+            {
+                body.force[d] = load[d];
+                body.torque[d] = load[3 + d];
+            }
+            body.load_dt = double( dt );
+        }
+        measure_contact_loads( dt );
+    }
+
+    //! Contact of each floating body with the other solids (walls, other bodies, moving
+    //! solids): a spring-damper between each of its particles and each solid particle of another
+    //! phase closer than the spacing dx (particles of one lattice touch at dx), along their line
+    //! of centres n: f = m [w^2 (dx - r) - 2 zeta w (v_b - v_s) . n] n, never attracting, with
+    //! m the body's mass per particle, w = 1 / dt and zeta = 0.7 (stable for the explicit step;
+    //! a resting body sinks by g dt^2 N / N_contact), no friction. Loads into contact_force and
+    //! contact_torque; one reduction over the solids per body.
+    void measure_contact_loads( const Scalar dt )
+    {
+        ScopedRegion region( "pfsph::PcisphSolver::measure_contact_loads" );
+        const int ns = _solid.count;
+        const GridGeometry<Dim, Scalar> grid = _grid;
+        const auto offsets = _solid_bins.offsets();
+        const auto xs = _solid.x;
+        const auto vs = _solid_velocity;
+        const auto phase_s = _solid.phase;
+        const Scalar dx = _config.spacing;
+        const Scalar omega = Scalar( 1 ) / dt;
+        const Scalar damping = Scalar( 2 * 0.7 ) * omega;
+        for ( std::size_t k = 0; k < _bodies.size(); ++k )
+        {
+            FloatingBodyState& body = _bodies[k];
+            const int phase = _config.floating_bodies[k].phase;
+            const Scalar m = Scalar( body.mass / double( body.particles ) );
+            vec_type centre;
+            for ( int d = 0; d < Dim; ++d )
+                centre[d] = Scalar( body.centre[d] );
+            double load[6] = { 0, 0, 0, 0, 0, 0 };
+            Kokkos::parallel_reduce(
+                "pfsph::PcisphSolver::measure_contact_loads",
+                Kokkos::RangePolicy<execution_space>( _space, 0, ns ),
+                KOKKOS_LAMBDA( const int b, double& fx, double& fy, double& fz, double& tx,
+                               double& ty, double& tz ) PFSPH_INLINE_CALLS {
+                    if ( phase_s( b ) != phase )
+                        return;
+                    const vec_type xb = xs( b );
+                    vec_type f = vec_type::zero();
+                    grid.for_each_row( xb, offsets, [&]( const int begin, const int end ) {
+                        for ( int s = begin; s < end; ++s )
+                        {
+                            if ( phase_s( s ) == phase )
+                                continue;
+                            const vec_type d = xb - xs( s );
+                            const Scalar r2 = squared_norm( d );
+                            if ( !( r2 < dx * dx ) || !( r2 > Scalar( 0 ) ) )
+                                continue;
+                            const Scalar r = kmath::sqrt( r2 );
+                            const vec_type n = d * ( Scalar( 1 ) / r );
+                            const Scalar push =
+                                omega * omega * ( dx - r ) - damping * dot( vs( b ) - vs( s ), n );
+                            if ( push > Scalar( 0 ) )
+                                f += n * ( m * push );
+                        }
+                    } );
+                    add_load( f, xb - centre, fx, fy, fz, tx, ty, tz );
+                },
+                Kokkos::Sum<double>( load[0] ), Kokkos::Sum<double>( load[1] ),
+                Kokkos::Sum<double>( load[2] ), Kokkos::Sum<double>( load[3] ),
+                Kokkos::Sum<double>( load[4] ), Kokkos::Sum<double>( load[5] ) );
+            for ( int d = 0; d < 3; ++d )
+            {
+                body.contact_force[d] = load[d];
+                body.contact_torque[d] = load[3 + d];
+            }
+        }
+    }
+
     //! Moves the solid phases of PcisphConfig::solid_motions from time() to time() + dt (each
     //! particle to where its motion puts it, from its initial position), sorts the solids by
     //! cell again and, with SolidVolume::akinci, recomputes their volumes; sets every solid
@@ -641,6 +879,14 @@ class PcisphSolver
             _poses_host( m.phase ) = m.pose( t1 );
             moved = moved || squared_norm( m.displacement( t1 ) - m.displacement( t0 ) ) > 0 ||
                     m.angle_at( t1 ) != m.angle_at( t0 );
+        }
+        const auto g = FloatingBodyState::lift( _config.gravity, Dim );
+        for ( std::size_t k = 0; k < _bodies.size(); ++k )
+        {
+            _bodies[k].advance( g, double( dt ) );
+            _poses_host( _config.floating_bodies[k].phase ) =
+                _bodies[k].template pose<Dim, Scalar>();
+            moved = true;
         }
         Kokkos::deep_copy( _poses, _poses_host );
         if ( _solid.count == 0 )
@@ -809,10 +1055,7 @@ class PcisphSolver
                         pfsph::atomic_add( &c.pb_head( b ), -rho_i * dot( c.gravity, d ) * wib );
                     }
                     if ( visc_b > Scalar( 0 ) )
-                    {
-                        const vec_type vib = c.solid_velocities ? vi - c.solid_velocity( b ) : vi;
-                        a += g * ( visc_b * c.vb( b ) * dot( vib, d ) / ( r * r + eps ) );
-                    }
+                        a += c.viscous_wall_term( g, d, r, vi, b, visc_b, eps );
                 } );
                 c.a_other( i ) = a;
                 Scalar inv_g = inv_gamma;
@@ -885,7 +1128,7 @@ class PcisphSolver
                         pfsph::atomic_add( &sum( b )[d], w * vi[d] );
                 } );
             } );
-        const bool moving = !_config.solid_motions.empty();
+        const bool moving = moves_solids();
         auto own = _solid_velocity;
         Kokkos::parallel_for(
             "pfsph::PcisphSolver::mirror_wall_velocity",
@@ -1028,16 +1271,10 @@ class PcisphSolver
                 // Akinci's boundary term carries p_i alone; with BoundaryPressure::extrapolated
                 // the symmetric term adds the solid's own pressure p_b.
                 vec_type sum_b = vec_type::zero();
-                if ( c.extrapolate )
-                    c.solid_rows.for_near_slots( i, [&]( const int k, const int b ) {
-                        sum_b += c.start_gradient( c.solid_grad, c.xb, i, k, b, xi ) *
-                                 ( c.vb( b ) * ( pi_ + c.solid_pressure( b ) ) );
-                    } );
-                else
-                    c.solid_rows.for_near_slots( i, [&]( const int k, const int b ) {
-                        sum_b += c.start_gradient( c.solid_grad, c.xb, i, k, b, xi ) * c.vb( b );
-                    } );
-                a += sum_b * ( ( c.extrapolate ? Scalar( 1 ) : pi_ ) * ( -inv_gi / rho0 ) );
+                c.solid_rows.for_near_slots( i, [&]( const int k, const int b ) {
+                    sum_b += c.wall_pressure_term( i, k, b, xi, pi_ );
+                } );
+                a += sum_b * c.wall_pressure_scale( pi_, inv_gi, rho0 );
                 c.a_pressure( i ) = a;
                 const Scalar a2 = squared_norm( a );
                 most = a2 > most ? a2 : most;
@@ -1163,8 +1400,11 @@ class PcisphSolver
     const CoefficientMatrix& coefficients() const { return _coefficients; }
     const fluid_type& fluid() const { return _fluid; }
     const solid_type& solid() const { return _solid; }
-    //! Each solid particle's velocity (in solid()'s order) with solid_motions; empty otherwise.
+    //! Each solid particle's velocity (in solid()'s order) with solid_motions or
+    //! floating_bodies; empty otherwise.
     const vector_view& solid_velocity() const { return _solid_velocity; }
+    //! The floating bodies' states, in the order of PcisphConfig::floating_bodies.
+    const std::vector<FloatingBodyState>& floating_bodies() const { return _bodies; }
     const rows_type& fluid_rows() const { return _fluid_rows; }
     const rows_type& solid_rows() const { return _solid_rows; }
     const vector_view& interaction_acceleration() const { return _a_int; }
@@ -1329,7 +1569,7 @@ class PcisphSolver
         c.fluid_coupling = _fluid_coupling;
         c.solid_coupling = _solid_coupling;
         c.normal = _normal;
-        c.solid_velocities = !_config.solid_motions.empty() || extrapolates_wall_velocity();
+        c.solid_velocities = moves_solids() || extrapolates_wall_velocity();
         c.solid_velocity = extrapolates_wall_velocity() ? _wall_velocity : _solid_velocity;
         return c;
     }
@@ -1567,6 +1807,7 @@ class PcisphSolver
     vector_view _wall_velocity;
     scalar_view _wall_weight;
     pose_view _poses;
+    std::vector<FloatingBodyState> _bodies; //!< PcisphConfig::floating_bodies' states
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
     rows_type _fluid_rows, _solid_rows;

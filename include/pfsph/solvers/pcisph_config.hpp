@@ -4,6 +4,7 @@
 //! (kernel, interaction force, filter) are template parameters of PcisphSolver.
 
 #include <pfsph/core/vec.hpp>
+#include <pfsph/solvers/floating_body.hpp>
 #include <pfsph/solvers/solid_motion.hpp>
 
 #include <cmath>
@@ -129,6 +130,11 @@ struct PcisphConfig
     //! solids static (sorted once, no per-step cost). A moving phase is moved, re-sorted and,
     //! with SolidVolume::akinci, given new volumes every step.
     std::vector<SolidMotion<Dim, Scalar>> solid_motions;
+    //! Solid phases that the fluid moves (floating_body.hpp), at most one per phase and none
+    //! with a prescribed motion; empty: no per-step cost. Each is moved and re-sorted as a
+    //! prescribed motion is, plus one pass over the fluid's solid rows per body and step that
+    //! sums the fluid's loads on it.
+    std::vector<FloatingBody> floating_bodies;
 
     Scalar support() const { return support_factor * spacing; }
 
@@ -177,6 +183,23 @@ struct PcisphConfig
                 if ( solid_motions[k].phase == solid_motions[m].phase )
                     fail( "two solid_motions for phase " +
                           std::to_string( solid_motions[m].phase ) );
+        }
+        for ( std::size_t m = 0; m < floating_bodies.size(); ++m )
+        {
+            floating_bodies[m].validate();
+            const int phase = floating_bodies[m].phase;
+            for ( std::size_t k = 0; k < m; ++k )
+                if ( floating_bodies[k].phase == phase )
+                    fail( "two floating_bodies for phase " + std::to_string( phase ) );
+            const auto& body = floating_bodies[m];
+            if ( Dim == 2 && ( body.velocity[2] != 0 || body.angular_velocity[0] != 0 ||
+                               body.angular_velocity[1] != 0 ) )
+                fail( "floating body of phase " + std::to_string( phase ) +
+                      ": in 2D velocity has no z and angular_velocity only z" );
+            for ( const auto& motion : solid_motions )
+                if ( motion.phase == phase )
+                    fail( "phase " + std::to_string( phase ) +
+                          " has a solid_motion and is a floating body: choose one" );
         }
         for ( int d = 0; d < Dim; ++d )
         {
