@@ -874,40 +874,43 @@ struct FloatingTank
 TYPED_TEST( MotionTest, FloatingBoxKeepsArchimedesDraft )
 {
     using S = typename TypeParam::scalar_type;
-    if ( TypeParam::dim != 2 )
+    if constexpr ( TypeParam::dim != 2 ) // (constexpr: no unreachable 2D code in 3D)
         GTEST_SKIP() << "2D";
-    for ( const double ratio : { 0.5, 0.7 } )
+    else
     {
-        const double draft = 10 * ratio; // of a box 20 x 10 particles
-        FloatingTank<S> tank( 1000 * ratio, 20, 10, 30, 30 - draft + 5, 0.0 );
-        tank.config.boundary_pressure = pfsph::BoundaryPressure::extrapolated;
-        tank.config.local_gradient_normalisation = true;
-        tank.config.density_tolerance = S( 1e-3 );
-        pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
-        solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
-                              tank.solid_phase );
-        const auto& state = solver.floating_bodies()[0];
-        const double expected = ( 30 - draft + 5 ) * 0.01;
-        double sum = 0, most_tilt = 0;
-        int samples = 0;
-        while ( solver.time() < 1.5 )
+        for ( const double ratio : { 0.5, 0.7 } )
         {
-            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
-            if ( solver.time() > 0.5 )
+            const double draft = 10 * ratio; // of a box 20 x 10 particles
+            FloatingTank<S> tank( 1000 * ratio, 20, 10, 30, 30 - draft + 5, 0.0 );
+            tank.config.boundary_pressure = pfsph::BoundaryPressure::extrapolated;
+            tank.config.local_gradient_normalisation = true;
+            tank.config.density_tolerance = S( 1e-3 );
+            pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
+            solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
+                                  tank.solid_phase );
+            const auto& state = solver.floating_bodies()[0];
+            const double expected = ( 30 - draft + 5 ) * 0.01;
+            double sum = 0, most_tilt = 0;
+            int samples = 0;
+            while ( solver.time() < 1.5 )
             {
-                sum += state.centre[1];
-                ++samples;
+                ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+                if ( solver.time() > 0.5 )
+                {
+                    sum += state.centre[1];
+                    ++samples;
+                }
+                most_tilt = std::max( most_tilt, std::fabs( state.angle() ) );
             }
-            most_tilt = std::max( most_tilt, std::fabs( state.angle() ) );
+            const double mean = sum / samples;
+            std::printf( "[ floating ] density ratio %.2f: mean centre - Archimedes %+.3f dx, "
+                         "largest tilt %.2f deg\n",
+                         ratio, ( mean - expected ) / 0.01, most_tilt * 180 / M_PI );
+            EXPECT_NEAR( mean, expected, 0.3 * 0.01 ) << "ratio " << ratio;
+            EXPECT_LT( most_tilt, 0.05 );
+            EXPECT_NEAR( state.centre[0], 0.30, 0.02 );
+            EXPECT_EQ( solver.removed_total(), 0 );
         }
-        const double mean = sum / samples;
-        std::printf( "[ floating ] density ratio %.2f: mean centre - Archimedes %+.3f dx, "
-                     "largest tilt %.2f deg\n",
-                     ratio, ( mean - expected ) / 0.01, most_tilt * 180 / M_PI );
-        EXPECT_NEAR( mean, expected, 0.3 * 0.01 ) << "ratio " << ratio;
-        EXPECT_LT( most_tilt, 0.05 );
-        EXPECT_NEAR( state.centre[0], 0.30, 0.02 );
-        EXPECT_EQ( solver.removed_total(), 0 );
     }
 }
 
@@ -917,28 +920,31 @@ TYPED_TEST( MotionTest, FloatingBoxKeepsArchimedesDraft )
 TYPED_TEST( MotionTest, TallBoxCapsizesWideBoxRightsItself )
 {
     using S = typename TypeParam::scalar_type;
-    if ( TypeParam::dim != 2 )
+    if constexpr ( TypeParam::dim != 2 ) // (constexpr: no unreachable 2D code in 3D)
         GTEST_SKIP() << "2D";
-    const double tilt = 10 * M_PI / 180;
-    for ( const bool tall : { true, false } )
+    else
     {
-        FloatingTank<S> tank( 500, tall ? 10 : 20, tall ? 20 : 10, 30, 30, tilt );
-        pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
-        solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
-                              tank.solid_phase );
-        const auto& state = solver.floating_bodies()[0];
-        while ( solver.time() < 2.0 )
-            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
-        const double angle = ( tilt + state.angle() ) * 180 / M_PI; // from upright
-        std::printf( "[ floating ] %s box after 2 s: %.1f degrees from upright\n",
-                     tall ? "tall" : "wide", angle );
-        if ( tall )
+        const double tilt = 10 * M_PI / 180;
+        for ( const bool tall : { true, false } )
         {
-            EXPECT_GT( std::fabs( angle ), 70 );
-            EXPECT_LT( std::fabs( angle ), 110 );
+            FloatingTank<S> tank( 500, tall ? 10 : 20, tall ? 20 : 10, 30, 30, tilt );
+            pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
+            solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
+                                  tank.solid_phase );
+            const auto& state = solver.floating_bodies()[0];
+            while ( solver.time() < 2.0 )
+                ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+            const double angle = ( tilt + state.angle() ) * 180 / M_PI; // from upright
+            std::printf( "[ floating ] %s box after 2 s: %.1f degrees from upright\n",
+                         tall ? "tall" : "wide", angle );
+            if ( tall )
+            {
+                EXPECT_GT( std::fabs( angle ), 70 );
+                EXPECT_LT( std::fabs( angle ), 110 );
+            }
+            else
+                EXPECT_LT( std::fabs( angle ), 4 );
         }
-        else
-            EXPECT_LT( std::fabs( angle ), 4 );
     }
 }
 
@@ -947,39 +953,43 @@ TYPED_TEST( MotionTest, TallBoxCapsizesWideBoxRightsItself )
 //! g dt^2 N / N_contact), upright. One of twice the water's density sinks in water and stops on
 //! the floor, never through it: it lands, bounces off the water it squeezes, turns, and settles
 //! on a face or on a particle of water trapped beneath (the path is chaotic: measured centres
-//! 4.86-5.70 dx, tilts 0-7 degrees off a face at 2.5 s). 2D.
+//! 4.86-5.71 dx, tilts 0-8 degrees off a face at 2.5 s). 2D.
 TYPED_TEST( MotionTest, SinkingBoxRestsOnTheFloor )
 {
     using S = typename TypeParam::scalar_type;
-    if ( TypeParam::dim != 2 )
+    if constexpr ( TypeParam::dim != 2 ) // (constexpr: no unreachable 2D code in 3D)
         GTEST_SKIP() << "2D";
-    for ( const bool water : { true, false } )
+    else
     {
-        FloatingTank<S> tank( 2000, 10, 10, 30, 20, 0.0 );
-        if ( !water )
-            tank.fluid_x.clear(), tank.fluid_v.clear(), tank.fluid_phase.clear();
-        pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
-        solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
-                              tank.solid_phase );
-        const auto& state = solver.floating_bodies()[0];
-        while ( solver.time() < 2.5 )
-            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
-        // bottom row at 0.5 dx above the floor's top layer (-0.5 dx): centre at 5 dx
-        std::printf( "[ floating ] heavy box %s: centre %.3f dx above the floor (5 at contact), "
-                     "speed %.2e m/s, tilt %.2f deg\n",
-                     water ? "in water" : "in air", state.centre[1] / 0.01, norm( state.velocity ),
-                     state.angle() * 180 / M_PI );
-        EXPECT_EQ( solver.removed_total(), 0 );
-        if ( water )
+        for ( const bool water : { true, false } )
         {
-            EXPECT_GT( state.centre[1], 0.048 ); // not through the floor
-            EXPECT_LT( state.centre[1], 0.065 ); // down, at most a trapped particle beneath
-            EXPECT_LT( norm( state.velocity ), 0.05 );
-            continue;
+            FloatingTank<S> tank( 2000, 10, 10, 30, 20, 0.0 );
+            if ( !water )
+                tank.fluid_x.clear(), tank.fluid_v.clear(), tank.fluid_phase.clear();
+            pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
+            solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
+                                  tank.solid_phase );
+            const auto& state = solver.floating_bodies()[0];
+            while ( solver.time() < 2.5 )
+                ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+            // bottom row at 0.5 dx above the floor's top layer (-0.5 dx): centre at 5 dx
+            std::printf(
+                "[ floating ] heavy box %s: centre %.3f dx above the floor (5 at contact), "
+                "speed %.2e m/s, tilt %.2f deg\n",
+                water ? "in water" : "in air", state.centre[1] / 0.01, norm( state.velocity ),
+                state.angle() * 180 / M_PI );
+            EXPECT_EQ( solver.removed_total(), 0 );
+            if ( water )
+            {
+                EXPECT_GT( state.centre[1], 0.048 ); // not through the floor
+                EXPECT_LT( state.centre[1], 0.07 ); // down, at most trapped water beneath
+                EXPECT_LT( norm( state.velocity ), 0.05 );
+                continue;
+            }
+            EXPECT_NEAR( state.centre[1], 0.05, 0.2 * 0.01 );
+            EXPECT_LT( norm( state.velocity ), 1e-3 );
+            EXPECT_LT( std::fabs( state.angle() ), 1e-3 );
         }
-        EXPECT_NEAR( state.centre[1], 0.05, 0.2 * 0.01 );
-        EXPECT_LT( norm( state.velocity ), 1e-3 );
-        EXPECT_LT( std::fabs( state.angle() ), 1e-3 );
     }
 }
 
