@@ -106,6 +106,21 @@ void bounds( int out_lo[3], int out_hi[3], int x0, int x1, int y0, int y1, int u
     }
 }
 
+//! `make()` throws std::invalid_argument with `needle` in its message.
+template <class Make>
+void expect_error( Make&& make, const std::string& needle )
+{
+    try
+    {
+        make();
+        ADD_FAILURE() << "no error; expected one naming \"" << needle << "\"";
+    }
+    catch ( const std::invalid_argument& e )
+    {
+        EXPECT_NE( std::string( e.what() ).find( needle ), std::string::npos ) << e.what();
+    }
+}
+
 template <int Dim, class Scalar>
 pfsph::PcisphConfig<Dim, Scalar> config_for( double dx, double lo, double hi )
 {
@@ -638,17 +653,6 @@ TYPED_TEST( MotionTest, InvalidMotionsAreRejectedByName )
     constexpr int Dim = TypeParam::dim;
     using S = typename TypeParam::scalar_type;
     using M = Motion<TypeParam>;
-    auto expect_error = []( auto&& make, const std::string& needle ) {
-        try
-        {
-            make();
-            ADD_FAILURE() << "no error; expected one naming \"" << needle << "\"";
-        }
-        catch ( const std::invalid_argument& e )
-        {
-            EXPECT_NE( std::string( e.what() ).find( needle ), std::string::npos ) << e.what();
-        }
-    };
     auto config = config_for<Dim, S>( 0.01, 0.0, 1.0 );
     auto with = [&]( const M& m ) {
         auto c = config;
@@ -982,7 +986,7 @@ TYPED_TEST( MotionTest, SinkingBoxRestsOnTheFloor )
             if ( water )
             {
                 EXPECT_GT( state.centre[1], 0.048 ); // not through the floor
-                EXPECT_LT( state.centre[1], 0.07 ); // down, at most trapped water beneath
+                EXPECT_LT( state.centre[1], 0.07 );  // down, at most trapped water beneath
                 EXPECT_LT( norm( state.velocity ), 0.05 );
                 continue;
             }
@@ -997,17 +1001,6 @@ TYPED_TEST( MotionTest, InvalidFloatingBodiesAreRejectedByName )
 {
     constexpr int Dim = TypeParam::dim;
     using S = typename TypeParam::scalar_type;
-    auto expect_error = []( auto&& make, const std::string& needle ) {
-        try
-        {
-            make();
-            ADD_FAILURE() << "no error; expected one naming \"" << needle << "\"";
-        }
-        catch ( const std::invalid_argument& e )
-        {
-            EXPECT_NE( std::string( e.what() ).find( needle ), std::string::npos ) << e.what();
-        }
-    };
     auto with = [&]( int phase, double density ) {
         auto c = config_for<Dim, S>( 0.01, 0.0, 1.0 );
         pfsph::FloatingBody b;

@@ -714,6 +714,18 @@ class PcisphSolver
         tz += double( arm[0] ) * double( f[1] ) - double( arm[1] ) * double( f[0] );
     }
 
+    //! Runs `f(i, fx, fy, fz, tx, ty, tz)` over `policy`, summing a body's force and torque
+    //! (three components each whatever the dimension) into `force` and `torque`.
+    template <class Policy, class F>
+    static void sum_loads( const char* label, const Policy& policy, Vec<3, double>& force,
+                           Vec<3, double>& torque, const F& f )
+    {
+        Kokkos::parallel_reduce( label, policy, f, Kokkos::Sum<double>( force[0] ),
+                                 Kokkos::Sum<double>( force[1] ), Kokkos::Sum<double>( force[2] ),
+                                 Kokkos::Sum<double>( torque[0] ), Kokkos::Sum<double>( torque[1] ),
+                                 Kokkos::Sum<double>( torque[2] ) );
+    }
+
     //! True when some solid phase moves (solid_motions or floating_bodies).
     bool moves_solids() const
     {
@@ -740,9 +752,8 @@ class PcisphSolver
             vec_type centre;
             for ( int d = 0; d < Dim; ++d )
                 centre[d] = Scalar( body.centre[d] );
-            double load[6] = { 0, 0, 0, 0, 0, 0 };
-            Kokkos::parallel_reduce(
-                "pfsph::PcisphSolver::measure_body_loads", fluid_range(),
+            sum_loads(
+                "pfsph::PcisphSolver::measure_body_loads", fluid_range(), body.force, body.torque,
                 KOKKOS_LAMBDA( const int i, double& fx, double& fy, double& fz, double& tx,
                                double& ty, double& tz ) PFSPH_INLINE_CALLS {
                     const vec_type xi = c.x( i );
@@ -781,15 +792,7 @@ class PcisphSolver
                                 add( b, c.pair_acceleration(
                                             d, r, c.solid_coupling( pi, phase ) * c.vb( b ) ) );
                         } );
-                },
-                Kokkos::Sum<double>( load[0] ), Kokkos::Sum<double>( load[1] ),
-                Kokkos::Sum<double>( load[2] ), Kokkos::Sum<double>( load[3] ),
-                Kokkos::Sum<double>( load[4] ), Kokkos::Sum<double>( load[5] ) );
-            for ( int d = 0; d < 3; ++d )
-            {
-                body.force[d] = load[d];
-                body.torque[d] = load[3 + d];
-            }
+                } );
             body.load_dt = double( dt );
         }
         measure_contact_loads( dt );
@@ -822,10 +825,10 @@ class PcisphSolver
             vec_type centre;
             for ( int d = 0; d < Dim; ++d )
                 centre[d] = Scalar( body.centre[d] );
-            double load[6] = { 0, 0, 0, 0, 0, 0 };
-            Kokkos::parallel_reduce(
+            sum_loads(
                 "pfsph::PcisphSolver::measure_contact_loads",
-                Kokkos::RangePolicy<execution_space>( _space, 0, ns ),
+                Kokkos::RangePolicy<execution_space>( _space, 0, ns ), body.contact_force,
+                body.contact_torque,
                 KOKKOS_LAMBDA( const int b, double& fx, double& fy, double& fz, double& tx,
                                double& ty, double& tz ) PFSPH_INLINE_CALLS {
                     if ( phase_s( b ) != phase )
@@ -850,15 +853,7 @@ class PcisphSolver
                         }
                     } );
                     add_load( f, xb - centre, fx, fy, fz, tx, ty, tz );
-                },
-                Kokkos::Sum<double>( load[0] ), Kokkos::Sum<double>( load[1] ),
-                Kokkos::Sum<double>( load[2] ), Kokkos::Sum<double>( load[3] ),
-                Kokkos::Sum<double>( load[4] ), Kokkos::Sum<double>( load[5] ) );
-            for ( int d = 0; d < 3; ++d )
-            {
-                body.contact_force[d] = load[d];
-                body.contact_torque[d] = load[3 + d];
-            }
+                } );
         }
     }
 
