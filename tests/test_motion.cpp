@@ -744,6 +744,60 @@ TYPED_TEST( MotionTest, FreeBodyFallsAndSpinsRigidly )
     }
 }
 
+//! Two bodies meeting head-on in empty space (no gravity): the contact pushes them apart with
+//! equal and opposite impulses (the reduced mass), so the total momentum, pending impulses
+//! included, stays to round-off, and the collision is inelastic (0 < restitution < 1).
+TYPED_TEST( MotionTest, BodiesCollideAndKeepTheirMomentum )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    using vec3 = pfsph::Vec<3, double>;
+    const double dx = 0.01;
+    Layout<Dim, S> layout( dx );
+    int lo[3], hi[3];
+    bounds<Dim>( lo, hi, 10, 14, 10, 13, 10, 14 ); // 4 x (3 x) 4, density 600
+    layout.solid( lo, hi, 1 );
+    bounds<Dim>( lo, hi, 16, 18, 10, 13, 11, 13 ); // 2 x (3 x) 2, density 900: lighter
+    layout.solid( lo, hi, 2 );
+    auto config = config_for<Dim, S>( dx, 0.0, 0.4 );
+    config.gravity = pfsph::Vec<Dim, S>::zero();
+    config.dt_max = S( 2e-4 );
+    pfsph::FloatingBody a, b;
+    a.phase = 1;
+    a.density = 600;
+    a.velocity = vec3{ { 0.5, 0, 0 } };
+    b.phase = 2;
+    b.density = 900;
+    b.velocity = vec3{ { -0.5, 0, 0 } };
+    config.floating_bodies = { a, b };
+    Solver<TypeParam> solver( config, phases );
+    solver.set_particles( {}, {}, {}, layout.solid_x, layout.solid_phase );
+    const auto& bodies = solver.floating_bodies();
+    auto momentum = [&] {
+        vec3 p = vec3::zero();
+        for ( const auto& s : bodies )
+            p += s.velocity * s.mass + ( s.force + s.contact_force ) * s.load_dt;
+        return p;
+    };
+    const vec3 p0 = momentum();
+    const double closing = bodies[0].velocity[0] - bodies[1].velocity[0];
+    double most_contact = 0;
+    while ( solver.time() < 0.06 )
+    {
+        ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+        most_contact = std::max( most_contact, norm( bodies[0].contact_force ) );
+    }
+    const vec3 p = momentum();
+    const double tol = std::is_same<S, float>::value ? 1e-5 : 1e-10;
+    for ( int d = 0; d < 3; ++d )
+        EXPECT_NEAR( p[d], p0[d], tol * norm( bodies[0].velocity * bodies[0].mass ) + 1e-14 ) << d;
+    EXPECT_GT( most_contact, 0.0 ); // they met
+    const double restitution = ( bodies[1].velocity[0] - bodies[0].velocity[0] ) / closing;
+    std::printf( "[ floating ] head-on collision: restitution %.3f\n", restitution );
+    EXPECT_GT( restitution, 0.0 );
+    EXPECT_LT( restitution, 1.0 );
+}
+
 //! A body moving through a fluid blob without gravity or walls: every impulse the fluid gets
 //! from the body, the body gets back (in its next step), so the total linear and angular
 //! momentum, the pending impulse included, stay what they were to round-off.

@@ -395,6 +395,16 @@ class PcisphSolver
             _bodies.push_back(
                 FloatingBodyState::start( body, own, Dim, double( _config.spacing ) ) );
         }
+        _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
+        {
+            auto host = Kokkos::create_mirror_view( _body_particle_mass );
+            for ( int a = 0; a < np; ++a )
+                host( a ) = Scalar( 0 );
+            for ( std::size_t k = 0; k < _bodies.size(); ++k )
+                host( _config.floating_bodies[k].phase ) =
+                    Scalar( _bodies[k].mass / double( _bodies[k].particles ) );
+            Kokkos::deep_copy( _body_particle_mass, host );
+        }
 
         // The grid covers the domain and every solid particle, moving ones wherever their
         // motion takes them (to the end of a finite path, within a rotation's circle).
@@ -802,14 +812,16 @@ class PcisphSolver
     //! solids): a spring-damper between each of its particles and each solid particle of another
     //! phase closer than the spacing dx (particles of one lattice touch at dx), along their line
     //! of centres n: f = m [w^2 (dx - r) - 2 zeta w (v_b - v_s) . n] n, never attracting, with
-    //! m the body's mass per particle, w = 1 / dt and zeta = 0.7 (stable for the explicit step;
-    //! a resting body sinks by g dt^2 N / N_contact), no friction. Loads into contact_force and
-    //! contact_torque; one reduction over the solids per body.
+    //! w = 1 / dt, zeta = 0.7 (stable for the explicit step; a resting body sinks by
+    //! g dt^2 N / N_contact) and m the body's mass per particle against a wall or a moving solid,
+    //! the reduced mass m_a m_b / (m_a + m_b) against another body (so two bodies get equal and
+    //! opposite forces); no friction. Loads into contact_force and contact_torque; one reduction
+    //! over the solids per body.
     void measure_contact_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_contact_loads" );
         const int ns = _solid.count;
-        const GridGeometry<Dim, Scalar> grid = _grid;
+        const GridGeometry<Dim, Scalar> grid = _solid_bins.geometry();
         const auto offsets = _solid_bins.offsets();
         const auto xs = _solid.x;
         const auto vs = _solid_velocity;
@@ -817,6 +829,7 @@ class PcisphSolver
         const Scalar dx = _config.spacing;
         const Scalar omega = Scalar( 1 ) / dt;
         const Scalar damping = Scalar( 2 * 0.7 ) * omega;
+        const auto particle_mass = _body_particle_mass; // per phase; 0: not a floating body
         for ( std::size_t k = 0; k < _bodies.size(); ++k )
         {
             FloatingBodyState& body = _bodies[k];
@@ -848,8 +861,10 @@ class PcisphSolver
                             const vec_type n = d * ( Scalar( 1 ) / r );
                             const Scalar push =
                                 omega * omega * ( dx - r ) - damping * dot( vs( b ) - vs( s ), n );
+                            const Scalar other = particle_mass( phase_s( s ) );
+                            const Scalar mass = other > Scalar( 0 ) ? m * other / ( m + other ) : m;
                             if ( push > Scalar( 0 ) )
-                                f += n * ( m * push );
+                                f += n * ( mass * push );
                         }
                     } );
                     add_load( f, xb - centre, fx, fy, fz, tx, ty, tz );
@@ -1803,6 +1818,7 @@ class PcisphSolver
     scalar_view _wall_weight;
     pose_view _poses;
     std::vector<FloatingBodyState> _bodies; //!< PcisphConfig::floating_bodies' states
+    scalar_view _body_particle_mass; //!< per phase: a floating body's mass per particle, else 0
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
     rows_type _fluid_rows, _solid_rows;
