@@ -730,13 +730,19 @@ TYPED_TEST( MotionTest, FreeBodyFallsAndSpinsRigidly )
                  0.2 * steps * steps * dt * dt_tol * std::fabs( g ) );
     for ( int d = 0; d < 3; ++d )
         EXPECT_NEAR( state.angular_momentum[d], l0[d], 1e-12 * norm( l0 ) );
-    // every particle where the pose puts it: distances to the first kept
+    // every particle at centre + R (x0 - centre0), so distances are kept
     const auto xb = pfsph_test::host_copy( solver.solid().x );
     const auto x0 = pfsph_test::host_copy( solver.solid().x0 );
     const double tol = std::is_same<S, float>::value ? 2e-6 : 1e-12;
-    for ( int b = 1; b < solver.solid().count; ++b )
+    for ( int b = 0; b < solver.solid().count; ++b )
+    {
+        using Body = pfsph::FloatingBodyState;
+        const auto at =
+            state.centre + state.rotation * ( Body::lift( x0( b ), Dim ) - state.centre0 );
+        EXPECT_LT( norm( Body::lift( xb( b ), Dim ) - at ), 5 * tol ) << b;
         EXPECT_NEAR( double( norm( xb( b ) - xb( 0 ) ) ), double( norm( x0( b ) - x0( 0 ) ) ),
                      tol );
+    }
     const double turned = Dim == 2 ? state.angle() : 0.0;
     if ( Dim == 2 ) // 2D: theta = omega t
     {

@@ -5,12 +5,12 @@
 //! by gravity and by contact with the other solids (a spring-damper between particles closer
 //! than the lattice spacing, along their line of centres, without friction). Its mass and inertia
 //! come from its particles, each standing for a cell of the lattice (spacing^Dim of the body's
-//! material): a body must be filled with particles, not only its skin. The state is integrated on
-//! the host in double, once per step, by semi-implicit Euler on the momentum and the angular
-//! momentum (the orientation turned by the exact rotation of the new angular velocity over the
-//! step), with the fluid's loads of the step before; the solver then places the body's particles as
-//! it places prescribed motions (solid_motion.hpp). 2D bodies are 3D bodies in the plane z = 0,
-//! turning about z.
+//! material): a body filled with particles is solid, a shell of particles hollow (a hull of that
+//! material). The state is integrated on the host in double, once per step, by semi-implicit
+//! Euler on the momentum and the angular momentum (the orientation turned by the exact rotation
+//! of the new angular velocity over the step), with the impulse of the step before's loads; the
+//! solver then places the body's particles as it places prescribed motions (solid_motion.hpp). 2D
+//! bodies are 3D bodies in the plane z = 0, turning about z.
 
 #include <pfsph/solvers/solid_motion.hpp>
 
@@ -26,8 +26,9 @@ namespace pfsph
 struct FloatingBody
 {
     using vec3 = Vec<3, double>;
-    int phase = -1;     //!< the solid phase (index into the solver's phase table)
-    double density = 0; //!< kg/m^3 of the body's material (the fluid's: neutrally buoyant)
+    int phase = -1; //!< the solid phase (index into the solver's phase table)
+    //! of the body's material, in the fluids' units (kg/m^Dim; the fluid's: neutrally buoyant)
+    double density = 0;
     vec3 velocity{ { 0, 0, 0 } };         //!< of its centre of mass at the start, m/s (z = 0 in 2D)
     vec3 angular_velocity{ { 0, 0, 0 } }; //!< at the start, rad/s (2D: about z only)
 
