@@ -4,6 +4,8 @@
 //! sigma, sigma_ab -> c_ab -> sigma_ab, theta -> c_wa -> theta, with and without a second
 //! fluid), the consistent Eq. (18) reducing to Eq. (21), and clear errors for bad inputs.
 
+#include "test_support.hpp"
+
 #include <pfsph/models/calibration.hpp>
 
 #include <gtest/gtest.h>
@@ -14,6 +16,8 @@
 
 namespace
 {
+
+using pfsph_test::expect_invalid;
 
 constexpr double kPi = 3.141592653589793238462643383279502884;
 
@@ -55,21 +59,6 @@ double closed_form_lambda_unit( int dim, pfsph::ForceShape shape )
     const double m = shape == pfsph::ForceShape::cosine ? cosine_moment( dim + 1, 1.5 * kPi )
                                                         : akinci_moment( dim + 1 );
     return dim == 2 ? -m / 3.0 : -kPi * m / 8.0;
-}
-
-template <class F>
-void expect_invalid( F&& f, const std::string& fragment )
-{
-    try
-    {
-        f();
-        ADD_FAILURE() << "expected std::invalid_argument mentioning \"" << fragment << "\"";
-    }
-    catch ( const std::invalid_argument& e )
-    {
-        EXPECT_NE( std::string( e.what() ).find( fragment ), std::string::npos )
-            << "message: " << e.what();
-    }
 }
 
 } // namespace

@@ -21,6 +21,8 @@
 namespace
 {
 
+using pfsph_test::expect_invalid;
+
 using exec = Kokkos::DefaultExecutionSpace;
 using pfsph_test::make_vec;
 
@@ -103,21 +105,6 @@ void bounds( int out_lo[3], int out_hi[3], int x0, int x1, int y0, int y1, int u
         out_hi[1] = y1;
         out_lo[2] = up0;
         out_hi[2] = up1;
-    }
-}
-
-//! `make()` throws std::invalid_argument with `needle` in its message.
-template <class Make>
-void expect_error( Make&& make, const std::string& needle )
-{
-    try
-    {
-        make();
-        ADD_FAILURE() << "no error; expected one naming \"" << needle << "\"";
-    }
-    catch ( const std::invalid_argument& e )
-    {
-        EXPECT_NE( std::string( e.what() ).find( needle ), std::string::npos ) << e.what();
     }
 }
 
@@ -659,36 +646,36 @@ TYPED_TEST( MotionTest, InvalidMotionsAreRejectedByName )
         c.solid_motions.push_back( m );
         return c;
     };
-    expect_error( [&] { with( M::lifted( 2, axis<Dim, S>( 0, 1.0 ), 1.0, -0.1 ) ).validate(); },
-                  "ramp" );
-    expect_error( [&] { with( M::lifted( 2, axis<Dim, S>( 0, 1.0 ), 0.0 ) ).validate(); },
-                  "distance" );
-    expect_error( [&] { with( M::oscillating( 2, axis<Dim, S>( 0, 0.1 ), 0.0 ) ).validate(); },
-                  "period" );
+    expect_invalid( [&] { with( M::lifted( 2, axis<Dim, S>( 0, 1.0 ), 1.0, -0.1 ) ).validate(); },
+                    "ramp" );
+    expect_invalid( [&] { with( M::lifted( 2, axis<Dim, S>( 0, 1.0 ), 0.0 ) ).validate(); },
+                    "distance" );
+    expect_invalid( [&] { with( M::oscillating( 2, axis<Dim, S>( 0, 0.1 ), 0.0 ) ).validate(); },
+                    "period" );
     const auto pivot = pfsph::Vec<Dim, S>::zero();
     const typename M::axis_type none{ { 0, 0, 0 } }, along_x{ { 1, 0, 0 } };
-    expect_error( [&] { with( M::rotating( 2, pivot, 1.0, 0.0 ) ).validate(); }, "angle" );
-    expect_error( [&] { with( M::rocking( 2, pivot, -0.1, 1.0 ) ).validate(); }, "angle" );
-    expect_error( [&] { with( M::rocking( 2, pivot, 0.1, 0.0 ) ).validate(); }, "period" );
-    expect_error( [&] { with( M::rotating( 2, pivot, 1.0, 1.0, 0.0, 0.0, none ) ).validate(); },
-                  "axis" );
+    expect_invalid( [&] { with( M::rotating( 2, pivot, 1.0, 0.0 ) ).validate(); }, "angle" );
+    expect_invalid( [&] { with( M::rocking( 2, pivot, -0.1, 1.0 ) ).validate(); }, "angle" );
+    expect_invalid( [&] { with( M::rocking( 2, pivot, 0.1, 0.0 ) ).validate(); }, "period" );
+    expect_invalid( [&] { with( M::rotating( 2, pivot, 1.0, 1.0, 0.0, 0.0, none ) ).validate(); },
+                    "axis" );
     if ( Dim == 2 )
-        expect_error(
+        expect_invalid(
             [&] { with( M::rotating( 2, pivot, 1.0, 1.0, 0.0, 0.0, along_x ) ).validate(); },
             "axis must be along z in 2D" );
     else
         with( M::rotating( 2, pivot, 1.0, 1.0, 0.0, 0.0, along_x ) ).validate(); // fine in 3D
-    expect_error(
+    expect_invalid(
         [&] {
             auto c = with( M::lifted( 2, axis<Dim, S>( 0, 1.0 ), 1.0 ) );
             c.solid_motions.push_back( M::oscillating( 2, axis<Dim, S>( 0, 0.1 ), 1.0 ) );
             c.validate();
         },
         "two solid_motions for phase 2" );
-    expect_error(
+    expect_invalid(
         [&] { Solver<TypeParam> s( with( M::lifted( 0, axis<Dim, S>( 0, 1.0 ), 1.0 ) ), phases ); },
         "\"water\", a fluid" );
-    expect_error(
+    expect_invalid(
         [&] { Solver<TypeParam> s( with( M::lifted( 7, axis<Dim, S>( 0, 1.0 ), 1.0 ) ), phases ); },
         "no such phase" );
 }
@@ -1069,17 +1056,17 @@ TYPED_TEST( MotionTest, InvalidFloatingBodiesAreRejectedByName )
         c.floating_bodies.push_back( b );
         return c;
     };
-    expect_error( [&] { with( 2, -1.0 ).validate(); }, "density" );
-    expect_error( [&] { with( 2, std::nan( "" ) ).validate(); }, "density" );
-    expect_error( [&] { with( -1, 500.0 ).validate(); }, "phase must be >= 0" );
-    expect_error(
+    expect_invalid( [&] { with( 2, -1.0 ).validate(); }, "density" );
+    expect_invalid( [&] { with( 2, std::nan( "" ) ).validate(); }, "density" );
+    expect_invalid( [&] { with( -1, 500.0 ).validate(); }, "phase must be >= 0" );
+    expect_invalid(
         [&] {
             auto c = with( 2, 500.0 );
             c.floating_bodies.push_back( c.floating_bodies[0] );
             c.validate();
         },
         "two floating_bodies for phase 2" );
-    expect_error(
+    expect_invalid(
         [&] {
             auto c = with( 2, 500.0 );
             c.solid_motions.push_back(
@@ -1088,16 +1075,17 @@ TYPED_TEST( MotionTest, InvalidFloatingBodiesAreRejectedByName )
         },
         "has a solid_motion and is a floating body" );
     if ( Dim == 2 )
-        expect_error(
+        expect_invalid(
             [&] {
                 auto c = with( 2, 500.0 );
                 c.floating_bodies[0].angular_velocity[0] = 1;
                 c.validate();
             },
             "angular_velocity only z" );
-    expect_error( [&] { Solver<TypeParam> s( with( 0, 500.0 ), phases ); }, "\"water\", a fluid" );
-    expect_error( [&] { Solver<TypeParam> s( with( 7, 500.0 ), phases ); }, "no such phase" );
-    expect_error(
+    expect_invalid( [&] { Solver<TypeParam> s( with( 0, 500.0 ), phases ); },
+                    "\"water\", a fluid" );
+    expect_invalid( [&] { Solver<TypeParam> s( with( 7, 500.0 ), phases ); }, "no such phase" );
+    expect_invalid(
         [&] {
             Solver<TypeParam> s( with( 2, 500.0 ), phases );
             s.set_particles( {}, {}, {}, { pfsph::Vec<Dim, S>::zero() }, { 1 } );

@@ -2,6 +2,8 @@
 //! interfacial tensions to coefficients and back (Eqs. 13-16), Eq. 17 (Neumann triangle) and
 //! spreading reports, negative coefficients, the paper's Fig. 4 sets, malformed input.
 
+#include "test_support.hpp"
+
 #include <pfsph/models/multiphase_design.hpp>
 
 #include <gtest/gtest.h>
@@ -13,6 +15,8 @@
 
 namespace
 {
+
+using pfsph_test::expect_invalid;
 
 template <int D>
 struct Dimension
@@ -41,20 +45,6 @@ std::vector<double> symmetric( int n, const std::vector<double>& upper )
         for ( int b = a + 1; b < n; ++b, ++k )
             m[a * n + b] = m[b * n + a] = upper[k];
     return m;
-}
-
-void expect_invalid( const std::function<void()>& f, const std::string& needle )
-{
-    try
-    {
-        f();
-        ADD_FAILURE() << "no exception; expected one mentioning \"" << needle << "\"";
-    }
-    catch ( const std::invalid_argument& e )
-    {
-        EXPECT_NE( std::string( e.what() ).find( needle ), std::string::npos )
-            << "message \"" << e.what() << "\" does not mention \"" << needle << "\"";
-    }
 }
 
 // Three fluids filling the domain, targets satisfying Eq. 17: c_ab = 0 for every pair

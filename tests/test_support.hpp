@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -136,6 +137,23 @@ to_view( const std::vector<pfsph::Vec<Dim, Scalar>>& points, const std::string& 
         h( i ) = points[i];
     Kokkos::deep_copy( v, h );
     return v;
+}
+
+//! `f()` throws std::invalid_argument whose message contains `fragment`.
+template <class F>
+void expect_invalid( F&& f, const std::string& fragment )
+{
+    try
+    {
+        f();
+        ADD_FAILURE() << "no exception; expected std::invalid_argument mentioning \"" << fragment
+                      << "\"";
+    }
+    catch ( const std::invalid_argument& e )
+    {
+        EXPECT_NE( std::string( e.what() ).find( fragment ), std::string::npos )
+            << "message \"" << e.what() << "\" does not mention \"" << fragment << "\"";
+    }
 }
 
 template <int Dim, class Scalar>
