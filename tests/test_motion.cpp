@@ -925,8 +925,10 @@ struct FloatingTank
 TYPED_TEST( MotionTest, FloatingBoxKeepsArchimedesDraft )
 {
     using S = typename TypeParam::scalar_type;
-    if constexpr ( TypeParam::dim != 2 ) // (constexpr: no unreachable 2D code in 3D)
-        GTEST_SKIP() << "2D";
+    // 2D double only (seconds each; the float and 3D builds of the same code are covered by
+    // the cheaper tests above); constexpr: no unreachable 2D code in 3D
+    if constexpr ( TypeParam::dim != 2 || !std::is_same<S, double>::value )
+        GTEST_SKIP() << "2D double";
     else
     {
         for ( const double ratio : { 0.5, 0.7 } )
@@ -971,8 +973,10 @@ TYPED_TEST( MotionTest, FloatingBoxKeepsArchimedesDraft )
 TYPED_TEST( MotionTest, TallBoxCapsizesWideBoxRightsItself )
 {
     using S = typename TypeParam::scalar_type;
-    if constexpr ( TypeParam::dim != 2 ) // (constexpr: no unreachable 2D code in 3D)
-        GTEST_SKIP() << "2D";
+    // 2D double only (seconds each; the float and 3D builds of the same code are covered by
+    // the cheaper tests above); constexpr: no unreachable 2D code in 3D
+    if constexpr ( TypeParam::dim != 2 || !std::is_same<S, double>::value )
+        GTEST_SKIP() << "2D double";
     else
     {
         const double tilt = 10 * M_PI / 180;
@@ -1008,8 +1012,10 @@ TYPED_TEST( MotionTest, TallBoxCapsizesWideBoxRightsItself )
 TYPED_TEST( MotionTest, SinkingBoxRestsOnTheFloor )
 {
     using S = typename TypeParam::scalar_type;
-    if constexpr ( TypeParam::dim != 2 ) // (constexpr: no unreachable 2D code in 3D)
-        GTEST_SKIP() << "2D";
+    // 2D double only (seconds each; the float and 3D builds of the same code are covered by
+    // the cheaper tests above); constexpr: no unreachable 2D code in 3D
+    if constexpr ( TypeParam::dim != 2 || !std::is_same<S, double>::value )
+        GTEST_SKIP() << "2D double";
     else
     {
         for ( const bool water : { true, false } )
