@@ -395,8 +395,11 @@ class PcisphSolver
             _bodies.push_back(
                 FloatingBodyState::start( body, own, Dim, double( _config.spacing ) ) );
         }
-        _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
+        // (only with bodies: the contact pass is their only reader)
+        _body_particle_mass = scalar_view();
+        if ( !_bodies.empty() )
         {
+            _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
             auto host = Kokkos::create_mirror_view( _body_particle_mass );
             for ( int a = 0; a < np; ++a )
                 host( a ) = Scalar( 0 );
@@ -759,9 +762,7 @@ class PcisphSolver
         {
             FloatingBodyState& body = _bodies[k];
             const int phase = _config.floating_bodies[k].phase;
-            vec_type centre;
-            for ( int d = 0; d < Dim; ++d )
-                centre[d] = Scalar( body.centre[d] );
+            const vec_type centre = body.template pose<Dim, Scalar>().centre;
             sum_loads(
                 "pfsph::PcisphSolver::measure_body_loads", fluid_range(), body.force, body.torque,
                 KOKKOS_LAMBDA( const int i, double& fx, double& fy, double& fz, double& tx,
@@ -835,9 +836,7 @@ class PcisphSolver
             FloatingBodyState& body = _bodies[k];
             const int phase = _config.floating_bodies[k].phase;
             const Scalar m = Scalar( body.mass / double( body.particles ) );
-            vec_type centre;
-            for ( int d = 0; d < Dim; ++d )
-                centre[d] = Scalar( body.centre[d] );
+            const vec_type centre = body.template pose<Dim, Scalar>().centre;
             sum_loads(
                 "pfsph::PcisphSolver::measure_contact_loads",
                 Kokkos::RangePolicy<execution_space>( _space, 0, ns ), body.contact_force,
