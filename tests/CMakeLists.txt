@@ -26,12 +26,21 @@ target_compile_features(pfsph_test_main PUBLIC cxx_std_17)
 
 set(pfsph_test_environment "OMP_PROC_BIND=false;OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
 
+# Release builds compile the tests at -O2 instead of -O3: a third less compile time (the build
+# is most of the CI's time), the same results (GCC reassociates floating point at neither level)
+# and about the same run time (docs/SETUP.md). Examples, benchmarks and the runner keep -O3.
+set(pfsph_test_optimization "")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(pfsph_test_optimization "$<$<CONFIG:Release>:-O2>")
+endif()
+
 file(GLOB pfsph_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 list(REMOVE_ITEM pfsph_test_sources "${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp")
 foreach(source IN LISTS pfsph_test_sources)
   get_filename_component(name "${source}" NAME_WE)
   pfsph_add_program(${name} SOURCES "${source}" LIBRARIES pfsph_test_main ${pfsph_test_libraries})
   target_compile_definitions(${name} PRIVATE PFSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(${name} PRIVATE ${pfsph_test_optimization})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "${pfsph_test_environment}"
