@@ -2,7 +2,8 @@
 //! the solids' positions and neighbour rows after moving, a gate that holds a column until it
 //! is lifted, a no-slip plate that drags the fluid above it (and a free-slip one that does
 //! not), and rejection of invalid motions. Floating bodies (solvers/floating_body.hpp): free
-//! flight, momentum exchanged with the fluid, Archimedes' draft, a tall box that capsizes and
+//! flight, momentum exchanged with the fluid, a box sliding with and without friction,
+//! Archimedes' draft, a tall box that capsizes and
 //! a wide one that rights itself, invalid bodies. 2D and 3D, double and float.
 
 #include "test_support.hpp"
@@ -791,6 +792,63 @@ TYPED_TEST( MotionTest, BodiesCollideAndKeepTheirMomentum )
     EXPECT_LT( restitution, 1.0 );
 }
 
+//! A box pushed along a flat floor (no fluid): without friction it slides on (the floor's
+//! lattice does not catch it: the contact sees the wall as a smooth surface), with Coulomb
+//! friction mu it stops after v0^2 / (2 mu g) in v0 / (mu g), upright, resting on the floor.
+TYPED_TEST( MotionTest, SlidingBoxStopsByCoulombFriction )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    const double dx = 0.01, v0 = 0.5, g = 9.81;
+    for ( const double mu : { 0.0, 0.3 } )
+    {
+        Layout<Dim, S> layout( dx );
+        int lo[3], hi[3];
+        bounds<Dim>( lo, hi, -3, 33, -3, 9, -3, 0 ); // the floor, 3 layers, top face at 0
+        layout.solid( lo, hi, 1 );
+        bounds<Dim>( lo, hi, 5, 15, 1, 5, 0, 6 ); // 10 x (4 x) 6, resting on it
+        layout.solid( lo, hi, 2 );
+        auto config = config_for<Dim, S>( dx, -0.04, 0.34 );
+        config.dt_max = config.dt_min = S( 1e-3 );
+        pfsph::FloatingBody body;
+        body.phase = 2;
+        body.density = 2000;
+        body.friction = mu;
+        body.velocity[0] = v0;
+        config.floating_bodies.push_back( body );
+        Solver<TypeParam> solver( config, phases );
+        solver.set_particles( {}, {}, {}, layout.solid_x, layout.solid_phase );
+        const auto& state = solver.floating_bodies()[0];
+        const double x0 = state.centre[0];
+        double stopped = -1;
+        while ( solver.time() < 0.25 )
+        {
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+            if ( stopped < 0 && state.velocity[0] < 0.01 * v0 )
+                stopped = solver.time();
+        }
+        const double distance = state.centre[0] - x0;
+        const double height = state.centre[Dim - 1] / dx - 3; // 0: touching at dx
+        const double tilt = std::acos( std::fmin( 1.0, state.rotation( 0, 0 ) ) );
+        std::printf( "[ floating ] mu %.1f: slid %.3f dx in %.3f s (Coulomb %.3f dx, %.3f s), "
+                     "speed %.4f m/s, height %+.4f dx, tilt %.2e rad\n",
+                     mu, distance / dx, stopped, mu > 0 ? v0 * v0 / ( 2 * mu * g ) / dx : 0.0,
+                     mu > 0 ? v0 / ( mu * g ) : 0.0, state.velocity[0], height, tilt );
+        EXPECT_LT( std::fabs( height ), 0.05 ); // measured -0.004 dx
+        EXPECT_LT( tilt, 1e-3 );
+        if ( mu == 0 )
+        {
+            EXPECT_GT( state.velocity[0], 0.98 * v0 ); // measured 0.998 v0 (2D)
+            EXPECT_NEAR( distance, v0 * solver.time(), 0.02 * v0 * solver.time() );
+            continue;
+        }
+        // measured -0.3 % and 0.0 % (2D double)
+        EXPECT_NEAR( distance, v0 * v0 / ( 2 * mu * g ), 0.03 * v0 * v0 / ( 2 * mu * g ) );
+        EXPECT_NEAR( stopped, v0 / ( mu * g ), 0.03 * v0 / ( mu * g ) );
+        EXPECT_LT( norm( state.velocity ), 1e-3 );
+    }
+}
+
 //! A body moving through a fluid blob without gravity or walls: every impulse the fluid gets
 //! from the body, the body gets back (in its next step), so the total linear and angular
 //! momentum, the pending impulse included, stay what they were to round-off.
@@ -1043,7 +1101,7 @@ TYPED_TEST( MotionTest, SinkingBoxRestsOnTheFloor )
                 EXPECT_LT( norm( state.velocity ), 0.05 );
                 continue;
             }
-            EXPECT_NEAR( state.centre[1], 0.05, 0.2 * 0.01 );
+            EXPECT_NEAR( state.centre[1], 0.05, 0.05 * 0.01 ); // measured 4.992 dx
             EXPECT_LT( norm( state.velocity ), 1e-3 );
             EXPECT_LT( std::fabs( state.angle() ), 1e-3 );
         }
@@ -1065,6 +1123,13 @@ TYPED_TEST( MotionTest, InvalidFloatingBodiesAreRejectedByName )
     expect_invalid( [&] { with( 2, -1.0 ).validate(); }, "density" );
     expect_invalid( [&] { with( 2, std::nan( "" ) ).validate(); }, "density" );
     expect_invalid( [&] { with( -1, 500.0 ).validate(); }, "phase must be >= 0" );
+    expect_invalid(
+        [&] {
+            auto c = with( 2, 500.0 );
+            c.floating_bodies[0].friction = -0.5;
+            c.validate();
+        },
+        "friction must be a number >= 0" );
     expect_invalid(
         [&] {
             auto c = with( 2, 500.0 );

@@ -640,7 +640,10 @@ TEST_P( SceneTest, FloatingBody )
     EXPECT_EQ( spec.phases[1].floating->density, 500.0 );
     EXPECT_EQ( spec.phases[1].floating->velocity, std::vector<double>( dim(), 0.0 ) );
     EXPECT_EQ( spec.phases[1].floating->angular_velocity, std::vector<double>( 3, 0.0 ) );
+    EXPECT_EQ( spec.phases[1].floating->friction, 0.0 );
     EXPECT_FALSE( spec.phases[0].floating.has_value() );
+    scene["phases"][1]["floating"]["friction"] = 0.4;
+    EXPECT_EQ( pfsph::parse_scene( scene, source ).phases[1].floating->friction, 0.4 );
     scene["phases"][1]["floating"]["velocity"] = vec( 0.5 );
     scene["phases"][1]["floating"]["angular_velocity"] = json{ 0.0, 0.0, 2.0 };
     spec = pfsph::parse_scene( scene, source );
@@ -658,6 +661,8 @@ TEST_P( SceneTest, FloatingBody )
     expect_error( scene, "phases[1].floating.density", "positive number" );
     scene["phases"][1]["floating"] = json::object();
     expect_error( scene, "phases[1].floating.density", "required field missing" );
+    scene["phases"][1]["floating"] = { { "density", 500.0 }, { "friction", -0.1 } };
+    expect_error( scene, "phases[1].floating.friction", "non-negative number" );
     scene["phases"][1]["floating"] = { { "density", 500.0 }, { "mass", 1.0 } };
     expect_error( scene, "phases[1].floating.mass", "unknown" );
     scene["phases"][1]["floating"] = { { "density", 500.0 } };

@@ -207,6 +207,7 @@ PcisphConfig<Dim, Scalar> pcisph_config( const SceneSpec& spec )
             FloatingBody body;
             body.phase = static_cast<int>( p );
             body.density = f.density;
+            body.friction = f.friction;
             for ( std::size_t d = 0; d < 3; ++d )
             {
                 body.velocity[d] = d < f.velocity.size() ? f.velocity[d] : 0.0;

@@ -168,10 +168,12 @@ inline MotionSpec read_motion( const SceneSpec& spec, const ObjectReader& phase 
 inline FloatingSpec read_floating( const SceneSpec& spec, const ObjectReader& phase )
 {
     const ObjectReader r( phase.json().at( "floating" ), phase.child_path( "floating" ),
-                          phase.source(), { "density", "velocity", "angular_velocity" } );
+                          phase.source(),
+                          { "density", "velocity", "angular_velocity", "friction" } );
     FloatingSpec f;
     const std::size_t dim = static_cast<std::size_t>( spec.dim );
     f.density = r.number( "density", positive() );
+    f.friction = r.number( "friction", non_negative(), 0.0 );
     f.velocity = r.vector( "velocity", dim, any_number(), std::vector<double>( dim, 0.0 ) );
     f.angular_velocity =
         r.vector( "angular_velocity", 3, any_number(), std::vector<double>( 3, 0.0 ) );

@@ -67,10 +67,11 @@ struct MotionSpec
 
 //! A solid phase that the fluid moves (pfsph::FloatingBody): a rigid body of `density`, its
 //! mass and inertia from its particles (a body filled with particles on the lattice), starting
-//! at `velocity` and `angular_velocity`.
+//! at `velocity` and `angular_velocity`, with Coulomb `friction` in its contacts.
 struct FloatingSpec
 {
     double density = 0.0;                 //!< kg/m^dim of the body's material, > 0
+    double friction = 0.0;                //!< Coulomb coefficient against other solids, >= 0
     std::vector<double> velocity;         //!< m/s, dim components (default zero)
     std::vector<double> angular_velocity; //!< rad/s, 3 components (2D: [0, 0, w]; default zero)
 };

@@ -396,17 +396,24 @@ class PcisphSolver
                 FloatingBodyState::start( body, own, Dim, double( _config.spacing ) ) );
         }
         // (only with bodies: the contact pass is their only reader)
-        _body_particle_mass = scalar_view();
+        _body_particle_mass = _body_friction = scalar_view();
         if ( !_bodies.empty() )
         {
             _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
-            auto host = Kokkos::create_mirror_view( _body_particle_mass );
+            _body_friction = scalar_view( "pfsph::PcisphSolver::body_friction", np );
+            auto mass = Kokkos::create_mirror_view( _body_particle_mass );
+            auto friction = Kokkos::create_mirror_view( _body_friction );
             for ( int a = 0; a < np; ++a )
-                host( a ) = Scalar( 0 );
+                mass( a ) = friction( a ) = Scalar( 0 );
             for ( std::size_t k = 0; k < _bodies.size(); ++k )
-                host( _config.floating_bodies[k].phase ) =
-                    Scalar( _bodies[k].mass / double( _bodies[k].particles ) );
-            Kokkos::deep_copy( _body_particle_mass, host );
+            {
+                const int phase = _config.floating_bodies[k].phase;
+                mass( phase ) = Scalar( _bodies[k].mass / double( _bodies[k].particles ) );
+                friction( phase ) = Scalar( _config.floating_bodies[k].friction );
+            }
+            Kokkos::deep_copy( _body_particle_mass, mass );
+            Kokkos::deep_copy( _body_friction, friction );
+            _contact_coverage = contact_coverage();
         }
 
         // The grid covers the domain and every solid particle, moving ones wherever their
@@ -809,15 +816,24 @@ class PcisphSolver
         measure_contact_loads( dt );
     }
 
-    //! Contact of each floating body with the other solids (walls, other bodies, moving
-    //! solids): a spring-damper between each of its particles and each solid particle of another
-    //! phase closer than the spacing dx (particles of one lattice touch at dx), along their line
-    //! of centres n: f = m [w^2 (dx - r) - 2 zeta w (v_b - v_s) . n] n, never attracting, with
-    //! w = 1 / dt, zeta = 0.7 (stable for the explicit step; a resting body sinks by
-    //! g dt^2 N / N_contact) and m the body's mass per particle against a wall or a moving solid,
-    //! the reduced mass m_a m_b / (m_a + m_b) against another body (so two bodies get equal and
-    //! opposite forces); no friction. Loads into contact_force and contact_torque; one reduction
-    //! over the solids per body.
+    //! Contact of each floating body with the other solids, a spring-damper along a normal n
+    //! with Coulomb friction across it: f = m [w^2 gap - 2 zeta w u . n] n - f_t (never
+    //! attracting), w = 1 / dt, zeta = 0.7 (stable for the explicit step; a resting body sinks
+    //! by about g dt^2 N / N_contact), u the relative velocity, |f_t| = min(mu |f_n|,
+    //! 2 zeta w m |u_t|) against the sliding velocity u_t (Coulomb's law regularised below the
+    //! speed it would stop within a step: no static friction, a body on an incline creeps at
+    //! about g sin(theta) dt / 1.4). Against walls and moving solids each body particle feels
+    //! the wall as a smooth surface: its coverage phi = sum_s V0 W(x_b - x_s) over the solid
+    //! particles within h, contact where phi exceeds its value phi_c at the distance dx from a
+    //! flat lattice wall (contact_coverage), gap = (phi - phi_c) / |grad phi| (at most dx),
+    //! n = -grad phi / |grad phi|, u against the walls' kernel-weighted velocity, m the body's
+    //! mass per particle, mu the body's coefficient. A flat wall's coverage varies by 1 % (2D) /
+    //! 0.3 % (3D) along it, so a body slides over it (a point contact between particles, whose
+    //! lattice bumps are 0.13 dx deep, would lock the lattices into each other). Between two
+    //! bodies: point contacts of particles closer than dx along their line of centres, with the
+    //! reduced mass m_a m_b / (m_a + m_b) and the geometric mean of the two coefficients (equal
+    //! and opposite forces). Loads into contact_force and contact_torque; one reduction over the
+    //! solids per body.
     void measure_contact_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_contact_loads" );
@@ -827,15 +843,21 @@ class PcisphSolver
         const auto xs = _solid.x;
         const auto vs = _solid_velocity;
         const auto phase_s = _solid.phase;
+        const kernel_type w = _w;
+        const Scalar h = _h;
+        const Scalar v0 = _v0;
+        const Scalar coverage = _contact_coverage;
         const Scalar dx = _config.spacing;
         const Scalar omega = Scalar( 1 ) / dt;
         const Scalar damping = Scalar( 2 * 0.7 ) * omega;
         const auto particle_mass = _body_particle_mass; // per phase; 0: not a floating body
+        const auto friction = _body_friction;           // per phase
         for ( std::size_t k = 0; k < _bodies.size(); ++k )
         {
             FloatingBodyState& body = _bodies[k];
             const int phase = _config.floating_bodies[k].phase;
             const Scalar m = Scalar( body.mass / double( body.particles ) );
+            const Scalar mu = Scalar( _config.floating_bodies[k].friction );
             const vec_type centre = body.template pose<Dim, Scalar>().centre;
             sum_loads(
                 "pfsph::PcisphSolver::measure_contact_loads",
@@ -846,7 +868,10 @@ class PcisphSolver
                     if ( phase_s( b ) != phase )
                         return;
                     const vec_type xb = xs( b );
+                    const vec_type vb = vs( b );
                     vec_type f = vec_type::zero();
+                    Scalar phi = Scalar( 0 );
+                    vec_type grad = vec_type::zero(), wall_v = vec_type::zero();
                     grid.for_each_row( xb, offsets, [&]( const int begin, const int end ) {
                         for ( int s = begin; s < end; ++s )
                         {
@@ -854,21 +879,85 @@ class PcisphSolver
                                 continue;
                             const vec_type d = xb - xs( s );
                             const Scalar r2 = squared_norm( d );
-                            if ( !( r2 < dx * dx ) || !( r2 > Scalar( 0 ) ) )
+                            if ( !( r2 < h * h ) || !( r2 > Scalar( 0 ) ) )
                                 continue;
                             const Scalar r = kmath::sqrt( r2 );
-                            const vec_type n = d * ( Scalar( 1 ) / r );
-                            const Scalar push =
-                                omega * omega * ( dx - r ) - damping * dot( vs( b ) - vs( s ), n );
                             const Scalar other = particle_mass( phase_s( s ) );
-                            const Scalar mass = other > Scalar( 0 ) ? m * other / ( m + other ) : m;
-                            if ( push > Scalar( 0 ) )
-                                f += n * ( mass * push );
+                            if ( !( other > Scalar( 0 ) ) )
+                            {
+                                const Scalar ws = w.value( r );
+                                phi += ws;
+                                grad += w.gradient( d, r );
+                                wall_v += vs( s ) * ws;
+                            }
+                            else if ( r < dx )
+                                f += contact_force( m * other / ( m + other ), dx - r, vb - vs( s ),
+                                                    d * ( Scalar( 1 ) / r ), omega, damping,
+                                                    kmath::sqrt( mu * friction( phase_s( s ) ) ) );
                         }
                     } );
+                    const Scalar slope = v0 * norm( grad );
+                    if ( v0 * phi > coverage && slope > Scalar( 0 ) )
+                    {
+                        const Scalar gap = kmath::fmin( ( v0 * phi - coverage ) / slope, dx );
+                        const vec_type n = grad * ( Scalar( -1 ) / norm( grad ) );
+                        f += contact_force( m, gap, vb - wall_v * ( Scalar( 1 ) / phi ), n, omega,
+                                            damping, mu );
+                    }
                     add_load( f, xb - centre, fx, fy, fz, tx, ty, tz );
                 } );
         }
+    }
+
+    //! The force of one contact (measure_contact_loads): mass m, overlap `gap`, relative
+    //! velocity u, unit normal n (from the other solid to the body), friction coefficient mu.
+    KOKKOS_INLINE_FUNCTION static vec_type contact_force( const Scalar m, const Scalar gap,
+                                                          const vec_type& u, const vec_type& n,
+                                                          const Scalar omega, const Scalar damping,
+                                                          const Scalar mu )
+    {
+        const Scalar un = dot( u, n );
+        const Scalar push = omega * omega * gap - damping * un;
+        if ( !( push > Scalar( 0 ) ) )
+            return vec_type::zero();
+        vec_type f = n * ( m * push );
+        const vec_type ut = u - n * un;
+        const Scalar slip = norm( ut );
+        if ( mu > Scalar( 0 ) && slip > Scalar( 0 ) )
+            f -= ut * ( kmath::fmin( mu * push, damping * slip ) * m / slip );
+        return f;
+    }
+
+    //! phi_c of measure_contact_loads: the coverage sum_s V0 W of a lattice half-space of solid
+    //! particles (spacing dx) at the distance dx above its top layer, averaged over a point
+    //! above a particle and above the middle between particles (they differ by 1 % in 2D).
+    Scalar contact_coverage() const
+    {
+        const double dx = double( _config.spacing );
+        const int reach = int( std::ceil( double( _h ) / dx ) ) + 1;
+        double sum = 0;
+        for ( const double shift : { 0.0, 0.5 } )
+        {
+            vec_type x = vec_type::zero();
+            for ( int a = 0; a + 1 < Dim; ++a )
+                x[a] = Scalar( shift * dx );
+            x[Dim - 1] = Scalar( dx );
+            int c[3] = { 0, 0, 0 };
+            const int lateral = 2 * reach + 1;
+            const int count =
+                Dim == 2 ? lateral * ( reach + 1 ) : lateral * lateral * ( reach + 1 );
+            for ( int n = 0; n < count; ++n )
+            {
+                c[0] = n % lateral - reach;
+                c[1] = Dim == 2 ? -( n / lateral ) : ( n / lateral ) % lateral - reach;
+                c[2] = -( n / ( lateral * lateral ) );
+                vec_type p = vec_type::zero();
+                for ( int a = 0; a < Dim; ++a )
+                    p[a] = Scalar( c[a] * dx );
+                sum += double( _v0 * _w.value( norm( x - p ) ) );
+            }
+        }
+        return Scalar( sum / 2 );
     }
 
     //! Moves the solid phases of PcisphConfig::solid_motions from time() to time() + dt (each
@@ -1818,6 +1907,8 @@ class PcisphSolver
     pose_view _poses;
     std::vector<FloatingBodyState> _bodies; //!< PcisphConfig::floating_bodies' states
     scalar_view _body_particle_mass; //!< per phase: a floating body's mass per particle, else 0
+    scalar_view _body_friction;      //!< per phase: a floating body's friction coefficient, else 0
+    Scalar _contact_coverage = 0;    //!< phi_c of measure_contact_loads (with bodies only)
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
     rows_type _fluid_rows, _solid_rows;
