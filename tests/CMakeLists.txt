@@ -26,11 +26,11 @@ target_compile_features(pfsph_test_main PUBLIC cxx_std_17)
 
 set(pfsph_test_environment "OMP_PROC_BIND=false;OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
 
-# Release builds compile the tests at -O2 instead of -O3: a third less compile time (the build
-# is most of the CI's time), the same results (GCC reassociates floating point at neither level)
-# and about the same run time (docs/SETUP.md). Examples, benchmarks and the runner keep -O3.
+# Release builds compile the tests at -O2 instead of -O3: 28 % less compile time (the build is
+# most of the CI's time) for about the same run time (docs/SETUP.md). Examples, benchmarks and
+# the runner keep -O3, and so do CUDA builds (nvcc_wrapper warns about a second -O flag).
 set(pfsph_test_optimization "")
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT "CUDA" IN_LIST Kokkos_DEVICES)
   set(pfsph_test_optimization "$<$<CONFIG:Release>:-O2>")
 endif()
 
