@@ -1062,11 +1062,11 @@ TYPED_TEST( MotionTest, TallBoxCapsizesWideBoxRightsItself )
 }
 
 //! Contact: a square box dropped into the empty tank rests on the floor, one lattice spacing
-//! above its top layer (to 0.2 dx; the spring-damper lets a resting body sink by about
-//! g dt^2 N / N_contact), upright. One of twice the water's density sinks in water and stops on
-//! the floor, never through it: it lands, bounces off the water it squeezes, turns, and settles
-//! on a face or on a particle of water trapped beneath (the path is chaotic: measured centres
-//! 4.86-5.71 dx, tilts 0-8 degrees off a face at 2.5 s). 2D.
+//! above its top layer (to 0.05 dx; the spring-damper lets a resting body sink by about
+//! g dt^2 N / N_contact), upright. One of twice the water's density sinks in water and lands
+//! upright on the water film it squeezes (measured: 5.65-5.69 dx, below 0.2 degrees; before the
+//! pressure diagonal's floor the film's pressure kicked it off the floor, turned it and in
+//! about 1 run in 10 threw water out of the tank). 2D.
 TYPED_TEST( MotionTest, SinkingBoxRestsOnTheFloor )
 {
     using S = typename TypeParam::scalar_type;
@@ -1097,8 +1097,9 @@ TYPED_TEST( MotionTest, SinkingBoxRestsOnTheFloor )
             if ( water )
             {
                 EXPECT_GT( state.centre[1], 0.048 ); // not through the floor
-                EXPECT_LT( state.centre[1], 0.07 );  // down, at most trapped water beneath
+                EXPECT_LT( state.centre[1], 0.06 );  // down, at most a film of water beneath
                 EXPECT_LT( norm( state.velocity ), 0.05 );
+                EXPECT_LT( std::fabs( state.angle() ), 2 * M_PI / 180 );
                 continue;
             }
             EXPECT_NEAR( state.centre[1], 0.05, 0.05 * 0.01 ); // measured 4.992 dx

@@ -396,7 +396,8 @@ class PcisphSolver
                 FloatingBodyState::start( body, own, Dim, double( _config.spacing ) ) );
         }
         // (only with bodies: the contact pass is their only reader)
-        _body_particle_mass = _body_friction = scalar_view();
+        _body_particle_mass = _body_friction = _contact_kappa = _contact_weight = scalar_view();
+        _contact_friction = vector_view();
         if ( !_bodies.empty() )
         {
             _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
@@ -414,6 +415,9 @@ class PcisphSolver
             Kokkos::deep_copy( _body_particle_mass, mass );
             Kokkos::deep_copy( _body_friction, friction );
             _contact_coverage = contact_coverage();
+            _contact_kappa = scalar_view( "pfsph::PcisphSolver::contact_kappa", ns );
+            _contact_friction = vector_view( "pfsph::PcisphSolver::contact_friction", ns );
+            _contact_weight = scalar_view( "pfsph::PcisphSolver::contact_weight", ns );
         }
 
         // The grid covers the domain and every solid particle, moving ones wherever their
@@ -816,24 +820,25 @@ class PcisphSolver
         measure_contact_loads( dt );
     }
 
-    //! Contact of each floating body with the other solids, a spring-damper along a normal n
-    //! with Coulomb friction across it: f = m [w^2 gap - 2 zeta w u . n] n - f_t (never
-    //! attracting), w = 1 / dt, zeta = 0.7 (stable for the explicit step; a resting body sinks
-    //! by about g dt^2 N / N_contact), u the relative velocity, |f_t| = min(mu |f_n|,
-    //! 2 zeta w m |u_t|) against the sliding velocity u_t (Coulomb's law regularised below the
-    //! speed it would stop within a step: no static friction, a body on an incline creeps at
-    //! about g sin(theta) dt / 1.4). Against walls and moving solids each body particle feels
-    //! the wall as a smooth surface: its coverage phi = sum_s V0 W(x_b - x_s) over the solid
-    //! particles within h, contact where phi exceeds its value phi_c at the distance dx from a
-    //! flat lattice wall (contact_coverage), gap = (phi - phi_c) / |grad phi| (at most dx),
-    //! n = -grad phi / |grad phi|, u against the walls' kernel-weighted velocity, m the body's
-    //! mass per particle, mu the body's coefficient. A flat wall's coverage varies by 1 % (2D) /
-    //! 0.3 % (3D) along it, so a body slides over it (a point contact between particles, whose
-    //! lattice bumps are 0.13 dx deep, would lock the lattices into each other). Between two
-    //! bodies: point contacts of particles closer than dx along their line of centres, with the
-    //! reduced mass m_a m_b / (m_a + m_b) and the geometric mean of the two coefficients (equal
-    //! and opposite forces). Loads into contact_force and contact_torque; one reduction over the
-    //! solids per body.
+    //! Contact of the floating bodies with the other solids (walls, moving solids, each other):
+    //! a penalty on each body particle's coverage by the solid particles of the other phases,
+    //! phi = sum_s V0 W(x_b - x_s) within h, where it exceeds phi_c, its value at the distance
+    //! dx from a flat lattice wall (contact_coverage). The particle is pushed along
+    //! n = -grad phi / |grad phi| by f = m [w^2 gap - 2 zeta w u . n], never attracting, with
+    //! gap = (phi - phi_c) / |grad phi| (at most dx), w = 1 / dt, zeta = 0.7 (stable for the
+    //! explicit step; a resting body sinks by about g dt^2 N / N_contact), u its velocity
+    //! against the kernel-weighted velocity of the solids it touches and m its mass, reduced
+    //! with the lightest body particle it touches (m_a m_b / (m_a + m_b)). That push is
+    //! -kappa_b V0 grad phi, a sum of central pair forces -kappa_b V0 grad W_bs; each touched
+    //! body particle takes the opposite, so between bodies the pair force is
+    //! -(kappa_a + kappa_b) V0 grad W_ab, equal and opposite. Friction opposes the sliding
+    //! velocity u_t: |f_t| = min(mu |f_n|, 2 zeta w m |u_t|) (Coulomb's law regularised below
+    //! the speed it would stop within a step: no static friction, a body on an incline creeps at
+    //! about g sin(theta) dt / 1.4), mu the body's coefficient; each touched body particle takes
+    //! the opposite share W_bs / sum_s W_bs. A flat wall's coverage varies by 1 % (2D) / 0.3 %
+    //! (3D) along it, so bodies slide over walls and each other (point contacts between
+    //! particles, whose lattice bumps are 0.13 dx deep, lock lattices into each other). Two
+    //! passes: the penalties of all body particles, then one load reduction per body.
     void measure_contact_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_contact_loads" );
@@ -852,12 +857,54 @@ class PcisphSolver
         const Scalar damping = Scalar( 2 * 0.7 ) * omega;
         const auto particle_mass = _body_particle_mass; // per phase; 0: not a floating body
         const auto friction = _body_friction;           // per phase
+        const auto kappa = _contact_kappa;
+        const auto shear = _contact_friction;
+        const auto weight = _contact_weight;
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::contact_penalties",
+            Kokkos::RangePolicy<execution_space>( _space, 0, ns ),
+            KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
+                kappa( b ) = weight( b ) = Scalar( 0 );
+                shear( b ) = vec_type::zero();
+                const Scalar m = particle_mass( phase_s( b ) );
+                if ( !( m > Scalar( 0 ) ) )
+                    return;
+                Scalar phi = Scalar( 0 ), lightest = Scalar( 0 ); // lightest touched body particle
+                vec_type grad = vec_type::zero(), wall_v = vec_type::zero();
+                for_touching( grid, offsets, xs, phase_s, h, b,
+                              [&]( const int s, const vec_type& d, const Scalar r ) {
+                                  const Scalar ws = w.value( r );
+                                  phi += ws;
+                                  grad += w.gradient( d, r );
+                                  wall_v += vs( s ) * ws;
+                                  const Scalar other = particle_mass( phase_s( s ) );
+                                  if ( other > Scalar( 0 ) &&
+                                       !( lightest > Scalar( 0 ) && lightest < other ) )
+                                      lightest = other;
+                              } );
+                const Scalar slope = v0 * norm( grad );
+                if ( !( v0 * phi > coverage ) || !( slope > Scalar( 0 ) ) )
+                    return;
+                const Scalar gap = kmath::fmin( ( v0 * phi - coverage ) / slope, dx );
+                const vec_type n = grad * ( Scalar( -1 ) / norm( grad ) );
+                const vec_type u = vs( b ) - wall_v * ( Scalar( 1 ) / phi );
+                const Scalar un = dot( u, n );
+                const Scalar push = omega * omega * gap - damping * un;
+                if ( !( push > Scalar( 0 ) ) )
+                    return;
+                const Scalar mass = lightest > Scalar( 0 ) ? m * lightest / ( m + lightest ) : m;
+                kappa( b ) = mass * push / slope;
+                weight( b ) = phi;
+                const Scalar mu = friction( phase_s( b ) );
+                const vec_type ut = u - n * un;
+                const Scalar slip = norm( ut );
+                if ( mu > Scalar( 0 ) && slip > Scalar( 0 ) )
+                    shear( b ) = ut * ( -kmath::fmin( mu * push, damping * slip ) * mass / slip );
+            } );
         for ( std::size_t k = 0; k < _bodies.size(); ++k )
         {
             FloatingBodyState& body = _bodies[k];
             const int phase = _config.floating_bodies[k].phase;
-            const Scalar m = Scalar( body.mass / double( body.particles ) );
-            const Scalar mu = Scalar( _config.floating_bodies[k].friction );
             const vec_type centre = body.template pose<Dim, Scalar>().centre;
             sum_loads(
                 "pfsph::PcisphSolver::measure_contact_loads",
@@ -868,64 +915,42 @@ class PcisphSolver
                     if ( phase_s( b ) != phase )
                         return;
                     const vec_type xb = xs( b );
-                    const vec_type vb = vs( b );
-                    vec_type f = vec_type::zero();
-                    Scalar phi = Scalar( 0 );
-                    vec_type grad = vec_type::zero(), wall_v = vec_type::zero();
-                    grid.for_each_row( xb, offsets, [&]( const int begin, const int end ) {
-                        for ( int s = begin; s < end; ++s )
-                        {
-                            if ( phase_s( s ) == phase )
-                                continue;
-                            const vec_type d = xb - xs( s );
-                            const Scalar r2 = squared_norm( d );
-                            if ( !( r2 < h * h ) || !( r2 > Scalar( 0 ) ) )
-                                continue;
-                            const Scalar r = kmath::sqrt( r2 );
-                            const Scalar other = particle_mass( phase_s( s ) );
-                            if ( !( other > Scalar( 0 ) ) )
-                            {
-                                const Scalar ws = w.value( r );
-                                phi += ws;
-                                grad += w.gradient( d, r );
-                                wall_v += vs( s ) * ws;
-                            }
-                            else if ( r < dx )
-                                f += contact_force( m * other / ( m + other ), dx - r, vb - vs( s ),
-                                                    d * ( Scalar( 1 ) / r ), omega, damping,
-                                                    kmath::sqrt( mu * friction( phase_s( s ) ) ) );
-                        }
-                    } );
-                    const Scalar slope = v0 * norm( grad );
-                    if ( v0 * phi > coverage && slope > Scalar( 0 ) )
-                    {
-                        const Scalar gap = kmath::fmin( ( v0 * phi - coverage ) / slope, dx );
-                        const vec_type n = grad * ( Scalar( -1 ) / norm( grad ) );
-                        f += contact_force( m, gap, vb - wall_v * ( Scalar( 1 ) / phi ), n, omega,
-                                            damping, mu );
-                    }
+                    const Scalar kb = kappa( b );
+                    vec_type f = shear( b );
+                    for_touching( grid, offsets, xs, phase_s, h, b,
+                                  [&]( const int s, const vec_type& d, const Scalar r ) {
+                                      // 0 for walls and untouched particles
+                                      const Scalar ks = kappa( s );
+                                      if ( kb > Scalar( 0 ) || ks > Scalar( 0 ) )
+                                          f -= w.gradient( d, r ) * ( ( kb + ks ) * v0 );
+                                      if ( ks > Scalar( 0 ) )
+                                          f -= shear( s ) * ( w.value( r ) / weight( s ) );
+                                  } );
                     add_load( f, xb - centre, fx, fy, fz, tx, ty, tz );
                 } );
         }
     }
 
-    //! The force of one contact (measure_contact_loads): mass m, overlap `gap`, relative
-    //! velocity u, unit normal n (from the other solid to the body), friction coefficient mu.
-    KOKKOS_INLINE_FUNCTION static vec_type contact_force( const Scalar m, const Scalar gap,
-                                                          const vec_type& u, const vec_type& n,
-                                                          const Scalar omega, const Scalar damping,
-                                                          const Scalar mu )
+    //! Calls f(s, x_b - x_s, r) for the solid particles s within h of solid particle b that
+    //! are of another phase than b's (measure_contact_loads).
+    template <class Grid, class Offsets, class Positions, class Phases, class F>
+    KOKKOS_INLINE_FUNCTION static void for_touching( const Grid& grid, const Offsets& offsets,
+                                                     const Positions& xs, const Phases& phase_s,
+                                                     const Scalar h, const int b, F&& f )
     {
-        const Scalar un = dot( u, n );
-        const Scalar push = omega * omega * gap - damping * un;
-        if ( !( push > Scalar( 0 ) ) )
-            return vec_type::zero();
-        vec_type f = n * ( m * push );
-        const vec_type ut = u - n * un;
-        const Scalar slip = norm( ut );
-        if ( mu > Scalar( 0 ) && slip > Scalar( 0 ) )
-            f -= ut * ( kmath::fmin( mu * push, damping * slip ) * m / slip );
-        return f;
+        const int own = phase_s( b );
+        const vec_type xb = xs( b );
+        grid.for_each_row( xb, offsets, [&]( const int begin, const int end ) {
+            for ( int s = begin; s < end; ++s )
+            {
+                if ( phase_s( s ) == own )
+                    continue;
+                const vec_type d = xb - xs( s );
+                const Scalar r2 = squared_norm( d );
+                if ( r2 < h * h && r2 > Scalar( 0 ) )
+                    f( s, d, kmath::sqrt( r2 ) );
+            }
+        } );
     }
 
     //! phi_c of measure_contact_loads: the coverage sum_s V0 W of a lattice half-space of solid
@@ -1086,6 +1111,12 @@ class PcisphSolver
         const bool local_gamma = _config.local_gradient_normalisation;
         const Scalar gamma_floor = Scalar( 0.5 ) * _gradient_normalisation;
         const Scalar curvature = _config.surface_area_minimisation;
+        // The diagonal's floor: half its value in a full lattice (V0^2 sum_j |grad W_ij|^2). A
+        // particle squeezed between solids (a film under a landing body, a corner) has neither
+        // an own gradient nor many movable neighbours, and its Jacobi pressure step would be
+        // several times too large: measured, the film under a sinking box kicked the box off the
+        // floor at up to 4 m/s; with the floor it lands (docs/SOLVER.md, floating bodies).
+        const Scalar kk_floor = Scalar( 0.5 ) * c.v0 * c.v0 * _stiffness_sum;
         if ( c.extrapolate )
         {
             Kokkos::deep_copy( _space, _pb_weight, Scalar( 0 ) );
@@ -1162,7 +1193,7 @@ class PcisphSolver
                     inv_g = Scalar( 1 ) / pfsph::max( -virial / Scalar( Dim ), gamma_floor );
                     c.inv_gamma_i( i ) = inv_g;
                 }
-                c.diagonal( i ) = ( dot( gf, gf ) + kk ) * inv_g / rho_i;
+                c.diagonal( i ) = pfsph::max( dot( gf, gf ) + kk, kk_floor ) * inv_g / rho_i;
                 if ( Force::enabled )
                 {
                     if ( Filter::enabled )
@@ -1909,6 +1940,9 @@ class PcisphSolver
     scalar_view _body_particle_mass; //!< per phase: a floating body's mass per particle, else 0
     scalar_view _body_friction;      //!< per phase: a floating body's friction coefficient, else 0
     Scalar _contact_coverage = 0;    //!< phi_c of measure_contact_loads (with bodies only)
+    scalar_view _contact_kappa;      //!< per solid: its contact penalty kappa (bodies only)
+    vector_view _contact_friction;   //!< per solid: its friction force (bodies only)
+    scalar_view _contact_weight;     //!< per solid: sum_s W of what it touches (bodies only)
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
     rows_type _fluid_rows, _solid_rows;
