@@ -2,9 +2,10 @@
 //! the solids' positions and neighbour rows after moving, a gate that holds a column until it
 //! is lifted, a no-slip plate that drags the fluid above it (and a free-slip one that does
 //! not), and rejection of invalid motions. Floating bodies (solvers/floating_body.hpp): free
-//! flight, momentum exchanged with the fluid, a box sliding with and without friction,
-//! Archimedes' draft, a tall box that capsizes and
-//! a wide one that rights itself, invalid bodies. 2D and 3D, double and float.
+//! flight, collisions, momentum exchanged with the fluid, a box sliding with and without
+//! friction on the floor and on another body, Archimedes' draft, a tall box that capsizes and a
+//! wide one that rights itself, landing on the floor, invalid bodies. 2D and 3D, double and
+//! float.
 
 #include "test_support.hpp"
 
@@ -846,6 +847,66 @@ TYPED_TEST( MotionTest, SlidingBoxStopsByCoulombFriction )
         EXPECT_NEAR( distance, v0 * v0 / ( 2 * mu * g ), 0.03 * v0 * v0 / ( 2 * mu * g ) );
         EXPECT_NEAR( stopped, v0 / ( mu * g ), 0.03 * v0 / ( mu * g ) );
         EXPECT_LT( norm( state.velocity ), 1e-3 );
+    }
+}
+//! A box pushed along a longer body that rests on the floor (no fluid): bodies meet through
+//! the same smooth coverage as walls, so without friction the upper box slides on (point
+//! contacts between the two lattices would lock them) and the lower body stays; with mu 0.3
+//! on both the box stops against the lower body after about v0^2 / (2 mu g), while the lower
+//! body, held by its own friction with the floor, barely moves.
+TYPED_TEST( MotionTest, BoxSlidesOnAnotherBody )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    const double dx = 0.01, v0 = 0.5, g = 9.81;
+    const std::vector<pfsph::Phase> four = { { "water", true, 1000.0 },
+                                             { "wall", false, 0.0 },
+                                             { "lower", false, 0.0 },
+                                             { "upper", false, 0.0 } };
+    for ( const double mu : { 0.0, 0.3 } )
+    {
+        Layout<Dim, S> layout( dx );
+        int lo[3], hi[3];
+        bounds<Dim>( lo, hi, -3, 43, -3, 9, -3, 0 ); // the floor, 3 layers, top face at 0
+        layout.solid( lo, hi, 1 );
+        bounds<Dim>( lo, hi, 0, 40, 1, 5, 0, 6 ); // the lower body, 40 x (4 x) 6
+        layout.solid( lo, hi, 2 );
+        bounds<Dim>( lo, hi, 5, 15, 1, 5, 6, 12 ); // the upper box, 10 x (4 x) 6, on it
+        layout.solid( lo, hi, 3 );
+        auto config = config_for<Dim, S>( dx, -0.04, 0.44 );
+        config.dt_max = config.dt_min = S( 1e-3 );
+        for ( const int phase : { 2, 3 } )
+        {
+            pfsph::FloatingBody body;
+            body.phase = phase;
+            body.density = 2000;
+            body.friction = mu;
+            if ( phase == 3 )
+                body.velocity[0] = v0;
+            config.floating_bodies.push_back( body );
+        }
+        Solver<TypeParam> solver( config, four );
+        solver.set_particles( {}, {}, {}, layout.solid_x, layout.solid_phase );
+        const auto& lower = solver.floating_bodies()[0];
+        const auto& upper = solver.floating_bodies()[1];
+        const double x0 = upper.centre[0] - lower.centre[0], l0 = lower.centre[0];
+        while ( solver.time() < 0.25 )
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+        const double slid = upper.centre[0] - lower.centre[0] - x0;
+        const double height = ( upper.centre[Dim - 1] - lower.centre[Dim - 1] ) / dx - 6;
+        std::printf( "[ floating ] on a body, mu %.1f: slid %.3f dx (Coulomb %.3f dx), "
+                     "relative speed %.4f m/s, height %+.4f dx, lower body moved %.3f dx\n",
+                     mu, slid / dx, mu > 0 ? v0 * v0 / ( 2 * mu * g ) / dx : 0.0,
+                     upper.velocity[0] - lower.velocity[0], height, ( lower.centre[0] - l0 ) / dx );
+        EXPECT_LT( std::fabs( height ), 0.05 );
+        EXPECT_LT( std::fabs( lower.centre[0] - l0 ), 0.2 * dx );
+        if ( mu == 0 )
+        {
+            EXPECT_GT( upper.velocity[0] - lower.velocity[0], 0.97 * v0 ); // measured 0.99
+            continue;
+        }
+        EXPECT_NEAR( slid, v0 * v0 / ( 2 * mu * g ), 0.05 * v0 * v0 / ( 2 * mu * g ) );
+        EXPECT_LT( std::fabs( upper.velocity[0] - lower.velocity[0] ), 1e-3 );
     }
 }
 
