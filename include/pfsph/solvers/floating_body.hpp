@@ -2,15 +2,16 @@
 //! \file floating_body.hpp
 //! A solid phase that the fluid moves (two-way coupling): a rigid body of its own density,
 //! pushed by the pressure, viscous and pair forces its particles exert on the fluid (reversed),
-//! by gravity and by contact with the other solids (a spring-damper between particles closer
-//! than the lattice spacing, along their line of centres, with Coulomb friction across it). Its
-//! mass and inertia come from its particles, each standing for a cell of the lattice (spacing^Dim
-//! of the body's material): a body filled with particles is solid, a shell of particles hollow (a
-//! hull of that material). The state is integrated on the host in double, once per step, by
-//! semi-implicit Euler on the momentum and the angular momentum (the orientation turned by the
-//! exact rotation of the new angular velocity over the step), with the impulse of the step before's
-//! loads; the solver then places the body's particles as it places prescribed motions
-//! (solid_motion.hpp). 2D bodies are 3D bodies in the plane z = 0, turning about z.
+//! by gravity and by contact with the other solids (a penalty on each body particle's kernel
+//! coverage by the other solids, with Coulomb friction; PcisphSolver::measure_contact_loads).
+//! Its mass and inertia come from its particles, each standing for a cell of the lattice
+//! (spacing^Dim of the body's material): a body filled with particles is solid, a shell of
+//! particles hollow (a hull of that material). The state is integrated on the host in double,
+//! once per step, by semi-implicit Euler on the momentum and the angular momentum (the
+//! orientation turned by the exact rotation of the new angular velocity over the step), with
+//! the impulse of the step before's loads; the solver then places the body's particles as it
+//! places prescribed motions (solid_motion.hpp). 2D bodies are 3D bodies in the plane z = 0,
+//! turning about z.
 
 #include <pfsph/solvers/solid_motion.hpp>
 
@@ -31,8 +32,9 @@ struct FloatingBody
     double density = 0;
     vec3 velocity{ { 0, 0, 0 } };         //!< of its centre of mass at the start, m/s (z = 0 in 2D)
     vec3 angular_velocity{ { 0, 0, 0 } }; //!< at the start, rad/s (2D: about z only)
-    //! Coulomb friction coefficient of its contacts with the other solids (0: frictionless;
-    //! against another body the geometric mean of the two coefficients)
+    //! Coulomb friction coefficient of its particles' contacts with the other solids (0:
+    //! frictionless; between two bodies each side's particles rub with their own coefficient,
+    //! so the pair's is about the mean of the two)
     double friction = 0;
 
     //! Throws std::invalid_argument naming the invalid field.

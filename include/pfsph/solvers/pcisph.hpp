@@ -1115,7 +1115,7 @@ class PcisphSolver
         // particle squeezed between solids (a film under a landing body, a corner) has neither
         // an own gradient nor many movable neighbours, and its Jacobi pressure step would be
         // several times too large: measured, the film under a sinking box kicked the box off the
-        // floor at up to 4 m/s; with the floor it lands (docs/SOLVER.md, floating bodies).
+        // floor at up to 4 m/s; with the floor it lands (docs/SOLVER.md, "Pressure update").
         const Scalar kk_floor = Scalar( 0.5 ) * c.v0 * c.v0 * _stiffness_sum;
         if ( c.extrapolate )
         {
