@@ -835,7 +835,7 @@ TYPED_TEST( MotionTest, SlidingBoxStopsByCoulombFriction )
                      "speed %.4f m/s, height %+.4f dx, tilt %.2e rad\n",
                      mu, distance / dx, stopped, mu > 0 ? v0 * v0 / ( 2 * mu * g ) / dx : 0.0,
                      mu > 0 ? v0 / ( mu * g ) : 0.0, state.velocity[0], height, tilt );
-        EXPECT_LT( std::fabs( height ), 0.05 ); // measured -0.004 dx
+        EXPECT_LT( std::fabs( height ), 0.05 ); // measured -0.005..-0.008 dx
         EXPECT_LT( tilt, 1e-3 );
         if ( mu == 0 )
         {
@@ -843,12 +843,13 @@ TYPED_TEST( MotionTest, SlidingBoxStopsByCoulombFriction )
             EXPECT_NEAR( distance, v0 * solver.time(), 0.02 * v0 * solver.time() );
             continue;
         }
-        // measured -0.3 % and 0.0 % (2D double)
+        // measured -0.3 % and 0.0 % (2D), -0.6 % and -0.6 % (3D)
         EXPECT_NEAR( distance, v0 * v0 / ( 2 * mu * g ), 0.03 * v0 * v0 / ( 2 * mu * g ) );
         EXPECT_NEAR( stopped, v0 / ( mu * g ), 0.03 * v0 / ( mu * g ) );
         EXPECT_LT( norm( state.velocity ), 1e-3 );
     }
 }
+
 //! A box pushed along a longer body that rests on the floor (no fluid): bodies meet through
 //! the same smooth coverage as walls, so without friction the upper box slides on (point
 //! contacts between the two lattices would lock them) and the lower body stays; with mu 0.3
