@@ -1087,6 +1087,92 @@ TYPED_TEST( MotionTest, FloatingBoxKeepsArchimedesDraft )
     }
 }
 
+//! The 3D case: a box 10 x 10 x 6 particles of half the water's density in a tank 24 x 24 dx
+//! with water 16 dx deep (the water it displaces left out), started at its Archimedes height,
+//! keeps it on average and stays level, with the extrapolated wall pressure. 3D float (the
+//! cheapest 3D build; 10^4 particles, 600 steps).
+TYPED_TEST( MotionTest, FloatingBoxKeepsArchimedesDraft3D )
+{
+    using S = typename TypeParam::scalar_type;
+    if constexpr ( TypeParam::dim != 3 || !std::is_same<S, float>::value )
+        GTEST_SKIP() << "3D float";
+    else
+    {
+        using V = pfsph::Vec<3, S>;
+        const double dx = 0.01, ratio = 0.5;
+        const int side = 24, depth = 16, w = 10, hb = 6;
+        const double expected = depth - hb * ratio + 0.5 * hb; // centre height in dx
+        auto at = [&]( double i, double j, double k ) {
+            return make_vec<3, S>( ( i + 0.5 ) * dx, ( j + 0.5 ) * dx, ( k + 0.5 ) * dx );
+        };
+        auto in_box = [&]( int i, int j, int k ) {
+            return std::fabs( i + 0.5 - 12 ) < 0.5 * w && std::fabs( j + 0.5 - 12 ) < 0.5 * w &&
+                   std::fabs( k + 0.5 - expected ) < 0.5 * hb;
+        };
+        std::vector<V> fluid_x, fluid_v, solid_x;
+        std::vector<int> fluid_phase, solid_phase;
+        for ( int i = 0; i < side; ++i )
+            for ( int j = 0; j < side; ++j )
+                for ( int k = 0; k < depth; ++k )
+                    if ( !in_box( i, j, k ) )
+                    {
+                        fluid_x.push_back( at( i, j, k ) );
+                        fluid_v.push_back( V::zero() );
+                        fluid_phase.push_back( 0 );
+                    }
+        for ( int i = -3; i < side + 3; ++i )
+            for ( int j = -3; j < side + 3; ++j )
+                for ( int k = -3; k < 30; ++k )
+                    if ( i < 0 || i >= side || j < 0 || j >= side || k < 0 )
+                    {
+                        solid_x.push_back( at( i, j, k ) );
+                        solid_phase.push_back( 1 );
+                    }
+        for ( int i = 0; i < w; ++i )
+            for ( int j = 0; j < w; ++j )
+                for ( int k = 0; k < hb; ++k )
+                {
+                    solid_x.push_back(
+                        at( 12 - 0.5 * w + i, 12 - 0.5 * w + j, expected - 0.5 * hb + k ) );
+                    solid_phase.push_back( 2 );
+                }
+        auto config = config_for<3, S>( dx, -0.03, 0.3 );
+        config.domain_hi[0] = config.domain_hi[1] = S( 0.27 );
+        config.viscosity = S( 1e-5 );
+        config.boundary_pressure = pfsph::BoundaryPressure::extrapolated;
+        config.local_gradient_normalisation = true;
+        config.density_tolerance = S( 1e-3 );
+        pfsph::FloatingBody body;
+        body.phase = 2;
+        body.density = 1000 * ratio;
+        config.floating_bodies.push_back( body );
+        pfsph::PcisphSolver<3, S, exec> solver( config, phases );
+        solver.set_particles( fluid_x, fluid_v, fluid_phase, solid_x, solid_phase );
+        const auto& state = solver.floating_bodies()[0];
+        double sum = 0, most_tilt = 0;
+        int samples = 0;
+        while ( solver.time() < 0.6 )
+        {
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+            if ( solver.time() > 0.3 )
+            {
+                sum += state.centre[2];
+                ++samples;
+            }
+            // the angle between the body's z axis and the vertical
+            most_tilt =
+                std::max( most_tilt, std::acos( std::fmin( 1.0, state.rotation( 2, 2 ) ) ) );
+        }
+        const double offset = sum / samples / dx - expected;
+        std::printf( "[ floating ] 3D box, density ratio 0.50: mean centre - Archimedes %+.3f dx, "
+                     "largest tilt %.2f deg\n",
+                     offset, most_tilt * 180 / M_PI );
+        EXPECT_LT( std::fabs( offset ), 0.3 );
+        EXPECT_LT( most_tilt, 0.05 );
+        EXPECT_EQ( solver.removed_total(), 0 );
+    }
+}
+
 //! Metacentric stability: a box of half the water's density floats upright only if it is wider
 //! than sqrt(3/2) of its height. Started 10 degrees off upright, a tall box (10 x 20) capsizes
 //! to lie on its side and a wide one (20 x 10) rights itself. 2D.
