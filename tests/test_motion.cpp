@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace
@@ -1038,6 +1039,43 @@ struct FloatingTank
     }
 };
 
+//! The settings of the Archimedes tests: the extrapolated wall pressure with the local
+//! gradient normalisation and a 0.1 % density tolerance.
+template <int Dim, class Scalar>
+void use_extrapolated_walls( pfsph::PcisphConfig<Dim, Scalar>& config )
+{
+    config.boundary_pressure = pfsph::BoundaryPressure::extrapolated;
+    config.local_gradient_normalisation = true;
+    config.density_tolerance = Scalar( 1e-3 );
+}
+
+//! Runs `solver` to `until` s; returns the first body's mean centre height (the last axis) after
+//! `from` s and its largest tilt (the angle between its up axis and the vertical), rad.
+template <int Dim, class Scalar>
+std::pair<double, double> float_and_record( pfsph::PcisphSolver<Dim, Scalar, exec>& solver,
+                                            const double from, const double until )
+{
+    const auto& state = solver.floating_bodies()[0];
+    double sum = 0, most_tilt = 0;
+    int samples = 0;
+    while ( solver.time() < until )
+    {
+        if ( solver.step().status != pfsph::StepReport::Status::ok )
+        {
+            ADD_FAILURE() << "step failed at t = " << solver.time();
+            break;
+        }
+        if ( solver.time() > from )
+        {
+            sum += state.centre[Dim - 1];
+            ++samples;
+        }
+        const double up = state.rotation( Dim - 1, Dim - 1 );
+        most_tilt = std::max( most_tilt, std::acos( std::fmin( 1.0, up ) ) );
+    }
+    return { samples > 0 ? sum / samples : 0.0, most_tilt };
+}
+
 //! Boxes of 0.5 and 0.7 times the water's density, started where Archimedes puts them
 //! (the water they displace left out, so the level stays at 30 dx), keep that height on
 //! average and stay upright, with the extrapolated wall pressure; with Akinci's (the default)
@@ -1055,27 +1093,13 @@ TYPED_TEST( MotionTest, FloatingBoxKeepsArchimedesDraft )
         {
             const double draft = 10 * ratio; // of a box 20 x 10 particles
             FloatingTank<S> tank( 1000 * ratio, 20, 10, 30, 30 - draft + 5, 0.0 );
-            tank.config.boundary_pressure = pfsph::BoundaryPressure::extrapolated;
-            tank.config.local_gradient_normalisation = true;
-            tank.config.density_tolerance = S( 1e-3 );
+            use_extrapolated_walls( tank.config );
             pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
             solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
                                   tank.solid_phase );
             const auto& state = solver.floating_bodies()[0];
             const double expected = ( 30 - draft + 5 ) * 0.01;
-            double sum = 0, most_tilt = 0;
-            int samples = 0;
-            while ( solver.time() < 1.5 )
-            {
-                ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
-                if ( solver.time() > 0.5 )
-                {
-                    sum += state.centre[1];
-                    ++samples;
-                }
-                most_tilt = std::max( most_tilt, std::fabs( state.angle() ) );
-            }
-            const double mean = sum / samples;
+            const auto [mean, most_tilt] = float_and_record( solver, 0.5, 1.5 );
             std::printf( "[ floating ] density ratio %.2f: mean centre - Archimedes %+.3f dx, "
                          "largest tilt %.2f deg\n",
                          ratio, ( mean - expected ) / 0.01, most_tilt * 180 / M_PI );
@@ -1139,31 +1163,15 @@ TYPED_TEST( MotionTest, FloatingBoxKeepsArchimedesDraft3D )
         auto config = config_for<3, S>( dx, -0.03, 0.3 );
         config.domain_hi[0] = config.domain_hi[1] = S( 0.27 );
         config.viscosity = S( 1e-5 );
-        config.boundary_pressure = pfsph::BoundaryPressure::extrapolated;
-        config.local_gradient_normalisation = true;
-        config.density_tolerance = S( 1e-3 );
+        use_extrapolated_walls( config );
         pfsph::FloatingBody body;
         body.phase = 2;
         body.density = 1000 * ratio;
         config.floating_bodies.push_back( body );
         pfsph::PcisphSolver<3, S, exec> solver( config, phases );
         solver.set_particles( fluid_x, fluid_v, fluid_phase, solid_x, solid_phase );
-        const auto& state = solver.floating_bodies()[0];
-        double sum = 0, most_tilt = 0;
-        int samples = 0;
-        while ( solver.time() < 0.6 )
-        {
-            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
-            if ( solver.time() > 0.3 )
-            {
-                sum += state.centre[2];
-                ++samples;
-            }
-            // the angle between the body's z axis and the vertical
-            most_tilt =
-                std::max( most_tilt, std::acos( std::fmin( 1.0, state.rotation( 2, 2 ) ) ) );
-        }
-        const double offset = sum / samples / dx - expected;
+        const auto [mean, most_tilt] = float_and_record( solver, 0.3, 0.6 );
+        const double offset = mean / dx - expected;
         std::printf( "[ floating ] 3D box, density ratio 0.50: mean centre - Archimedes %+.3f dx, "
                      "largest tilt %.2f deg\n",
                      offset, most_tilt * 180 / M_PI );

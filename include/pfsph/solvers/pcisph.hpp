@@ -960,28 +960,20 @@ class PcisphSolver
     {
         const double dx = double( _config.spacing );
         const int reach = int( std::ceil( double( _h ) / dx ) ) + 1;
+        const int kz = Dim == 3 ? reach : 0; // the lateral axes: x (and y); "up" is the last
         double sum = 0;
         for ( const double shift : { 0.0, 0.5 } )
-        {
-            vec_type x = vec_type::zero();
-            for ( int a = 0; a + 1 < Dim; ++a )
-                x[a] = Scalar( shift * dx );
-            x[Dim - 1] = Scalar( dx );
-            int c[3] = { 0, 0, 0 };
-            const int lateral = 2 * reach + 1;
-            const int count =
-                Dim == 2 ? lateral * ( reach + 1 ) : lateral * lateral * ( reach + 1 );
-            for ( int n = 0; n < count; ++n )
-            {
-                c[0] = n % lateral - reach;
-                c[1] = Dim == 2 ? -( n / lateral ) : ( n / lateral ) % lateral - reach;
-                c[2] = -( n / ( lateral * lateral ) );
-                vec_type p = vec_type::zero();
-                for ( int a = 0; a < Dim; ++a )
-                    p[a] = Scalar( c[a] * dx );
-                sum += double( _v0 * _w.value( norm( x - p ) ) );
-            }
-        }
+            for ( int a = -reach; a <= reach; ++a )
+                for ( int b = -kz; b <= kz; ++b )
+                    for ( int up = 0; up <= reach; ++up ) // the half-space's layers, top first
+                    {
+                        vec_type d = vec_type::zero(); // point minus lattice site
+                        d[0] = Scalar( ( shift - a ) * dx );
+                        if ( Dim == 3 )
+                            d[1] = Scalar( ( shift - b ) * dx );
+                        d[Dim - 1] = Scalar( ( 1 + up ) * dx );
+                        sum += double( _v0 * _w.value( norm( d ) ) );
+                    }
         return Scalar( sum / 2 );
     }
 
