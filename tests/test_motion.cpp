@@ -851,6 +851,51 @@ TYPED_TEST( MotionTest, SlidingBoxStopsByCoulombFriction )
     }
 }
 
+//! A box at rest in the corner of the floor and a side wall (no fluid), touching both: the two
+//! walls are told apart by their normals, so their coverages do not add up to a push out of
+//! the corner (with one summed coverage the frictionless box left at 0.22 m/s).
+TYPED_TEST( MotionTest, BoxAtRestInACornerStaysThere )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    const double dx = 0.01;
+    for ( const double mu : { 0.0, 0.3 } )
+    {
+        Layout<Dim, S> layout( dx );
+        int lo[3], hi[3];
+        bounds<Dim>( lo, hi, -3, 33, -3, 9, -3, 0 ); // the floor, 3 layers, top face at 0
+        layout.solid( lo, hi, 1 );
+        bounds<Dim>( lo, hi, -3, 0, -3, 9, 0, 9 ); // the side wall, face at x = 0
+        layout.solid( lo, hi, 1 );
+        bounds<Dim>( lo, hi, 0, 10, 1, 5, 0, 6 ); // 10 x (4 x) 6, touching both
+        layout.solid( lo, hi, 2 );
+        auto config = config_for<Dim, S>( dx, -0.04, 0.34 );
+        config.dt_max = config.dt_min = S( 1e-3 );
+        pfsph::FloatingBody body;
+        body.phase = 2;
+        body.density = 2000;
+        body.friction = mu;
+        config.floating_bodies.push_back( body );
+        Solver<TypeParam> solver( config, phases );
+        solver.set_particles( {}, {}, {}, layout.solid_x, layout.solid_phase );
+        const auto& state = solver.floating_bodies()[0];
+        const double x0 = state.centre[0];
+        while ( solver.time() < 0.3 )
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+        const double moved = ( state.centre[0] - x0 ) / dx;
+        const double height = state.centre[Dim - 1] / dx - 3; // 0: touching at dx
+        const double tilt = std::acos( std::fmin( 1.0, state.rotation( 0, 0 ) ) );
+        std::printf( "[ floating ] in the corner, mu %.1f: moved %.3f dx in 0.3 s, speed %.4f m/s, "
+                     "height %+.4f dx, tilt %.2e rad\n",
+                     mu, moved, state.velocity[0], height, tilt );
+        EXPECT_LT( std::fabs( height ), 0.05 );
+        EXPECT_LT( tilt, 1e-3 );
+        // measured (2D): 0.204 dx without friction (creeping at 0.013 m/s: the tank's corner
+        // particle tilts the floor's push), 0.002 dx with; 6.4 and 1.3 dx with one coverage
+        EXPECT_LT( std::fabs( moved ), mu > 0 ? 0.05 : 0.5 );
+    }
+}
+
 //! A box pushed along a longer body that rests on the floor (no fluid): bodies meet through
 //! the same smooth coverage as walls, so without friction the upper box slides on (point
 //! contacts between the two lattices would lock them) and the lower body stays; with mu 0.3

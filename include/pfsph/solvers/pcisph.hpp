@@ -85,6 +85,9 @@ class PcisphSolver
     using index_view = typename fluid_type::index_view;
     using matrix_view = Kokkos::View<mat_type*, Kokkos::LayoutRight, memory_space>;
     using table_view = Kokkos::View<Scalar**, Kokkos::LayoutRight, memory_space>;
+    //! Per solid particle, a value for each of its contact surfaces (measure_contact_loads).
+    using surface_scalars = Kokkos::View<Scalar* [Dim], Kokkos::LayoutRight, memory_space>;
+    using surface_vectors = Kokkos::View<vec_type* [Dim], Kokkos::LayoutRight, memory_space>;
     using motion_type = SolidMotion<Dim, Scalar>;
     using pose_type = RigidPose<Dim, Scalar>;
     using pose_view = Kokkos::View<pose_type*, Kokkos::LayoutRight, memory_space>;
@@ -396,8 +399,11 @@ class PcisphSolver
                 FloatingBodyState::start( body, own, Dim, double( _config.spacing ) ) );
         }
         // (only with bodies: the contact pass is their only reader)
-        _body_particle_mass = _body_friction = _contact_kappa = _contact_weight = scalar_view();
-        _contact_friction = vector_view();
+        _body_particle_mass = _body_friction = scalar_view();
+        _contact_kappa = _contact_weight = surface_scalars();
+        _contact_friction = _contact_leader = surface_vectors();
+        _contact_normal = vector_view();
+        _contact_flag = index_view();
         if ( !_bodies.empty() )
         {
             _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
@@ -415,9 +421,12 @@ class PcisphSolver
             Kokkos::deep_copy( _body_particle_mass, mass );
             Kokkos::deep_copy( _body_friction, friction );
             _contact_coverage = contact_coverage();
-            _contact_kappa = scalar_view( "pfsph::PcisphSolver::contact_kappa", ns );
-            _contact_friction = vector_view( "pfsph::PcisphSolver::contact_friction", ns );
-            _contact_weight = scalar_view( "pfsph::PcisphSolver::contact_weight", ns );
+            _contact_kappa = surface_scalars( "pfsph::PcisphSolver::contact_kappa", ns );
+            _contact_friction = surface_vectors( "pfsph::PcisphSolver::contact_friction", ns );
+            _contact_weight = surface_scalars( "pfsph::PcisphSolver::contact_weight", ns );
+            _contact_leader = surface_vectors( "pfsph::PcisphSolver::contact_leader", ns );
+            _contact_normal = vector_view( "pfsph::PcisphSolver::contact_normal", ns );
+            _contact_flag = index_view( "pfsph::PcisphSolver::contact_flag", ns );
         }
 
         // The grid covers the domain and every solid particle, moving ones wherever their
@@ -837,8 +846,14 @@ class PcisphSolver
     //! about g sin(theta) dt / 1.4), mu the body's coefficient; each touched body particle takes
     //! the opposite share W_bs / sum_s W_bs. A flat wall's coverage varies by 1 % (2D) / 0.3 %
     //! (3D) along it, so bodies slide over walls and each other (point contacts between
-    //! particles, whose lattice bumps are 0.13 dx deep, lock lattices into each other). Two
-    //! passes: the penalties of all body particles, then one load reduction per body.
+    //! particles, whose lattice bumps are 0.13 dx deep, lock lattices into each other).
+    //! Surfaces: the touched solids are split by their outward normals (-grad of each one's
+    //! coverage by its own phase) into up to Dim surfaces (contact_surface: within 60 degrees
+    //! of the normal of the closest touched particle not yet on one), and each surface's
+    //! coverage is penalised on its own, so the floor and side wall of a concave corner do not
+    //! add up to a push out of it (with one sum a frictionless box at rest in the corner left
+    //! it at 0.22 m/s); a flat wall or face is one surface, as before. Passes: the normals of
+    //! the touched solids, the penalties of all body particles, one load reduction per body.
     void measure_contact_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_contact_loads" );
@@ -860,46 +875,128 @@ class PcisphSolver
         const auto kappa = _contact_kappa;
         const auto shear = _contact_friction;
         const auto weight = _contact_weight;
+        const auto leader = _contact_leader;
+        const auto normal = _contact_normal;
+        const auto flag = _contact_flag;
+        const auto range = Kokkos::RangePolicy<execution_space>( _space, 0, ns );
+        // The outward normals of the solid particles that body particles touch (and of those
+        // body particles): -grad of the coverage by their own phase, zero for a buried particle.
+        Kokkos::deep_copy( _space, flag, 0 );
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::contact_penalties",
-            Kokkos::RangePolicy<execution_space>( _space, 0, ns ),
-            KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
-                kappa( b ) = weight( b ) = Scalar( 0 );
-                shear( b ) = vec_type::zero();
-                const Scalar m = particle_mass( phase_s( b ) );
-                if ( !( m > Scalar( 0 ) ) )
+            "pfsph::PcisphSolver::mark_contacts", range, KOKKOS_LAMBDA( const int b ) {
+                if ( !( particle_mass( phase_s( b ) ) > Scalar( 0 ) ) )
                     return;
-                Scalar phi = Scalar( 0 ), lightest = Scalar( 0 ); // lightest touched body particle
-                vec_type grad = vec_type::zero(), wall_v = vec_type::zero();
+                for_touching( grid, offsets, xs, phase_s, h, b,
+                              [&]( const int s, const vec_type&, const Scalar ) {
+                                  flag( b ) = 1; // idempotent stores: no race on the value
+                                  flag( s ) = 1;
+                              } );
+            } );
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::contact_normals", range, KOKKOS_LAMBDA( const int b ) {
+                if ( flag( b ) == 0 )
+                    return;
+                const int own = phase_s( b );
+                const vec_type xb = xs( b );
+                vec_type g = vec_type::zero();
+                Scalar total = Scalar( 0 );
+                grid.for_each_row( xb, offsets, [&]( const int begin, const int end ) {
+                    for ( int s = begin; s < end; ++s )
+                    {
+                        const vec_type d = xb - xs( s );
+                        const Scalar r2 = squared_norm( d );
+                        if ( phase_s( s ) == own && r2 < h * h && r2 > Scalar( 0 ) )
+                        {
+                            const vec_type gs = w.gradient( d, kmath::sqrt( r2 ) );
+                            g -= gs;
+                            total += norm( gs );
+                        }
+                    }
+                } );
+                const Scalar length = norm( g );
+                normal( b ) = length > Scalar( 0.1 ) * total ? g * ( Scalar( 1 ) / length )
+                                                             : vec_type::zero();
+            } );
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::contact_penalties", range,
+            KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
+                for ( int g = 0; g < Dim; ++g )
+                {
+                    kappa( b, g ) = weight( b, g ) = Scalar( 0 );
+                    shear( b, g ) = leader( b, g ) = vec_type::zero();
+                }
+                const Scalar m = particle_mass( phase_s( b ) );
+                if ( !( m > Scalar( 0 ) ) || flag( b ) == 0 )
+                    return;
+                // The touched solids' surfaces: the leader of each is the normal of the closest
+                // touched particle not on an earlier one (contact_surface).
+                vec_type lead[Dim];
+                for ( int g = 0; g < Dim; ++g )
+                    lead[g] = vec_type::zero();
+                int surfaces = 0;
+                for ( ; surfaces < Dim; ++surfaces )
+                {
+                    Scalar closest = Scalar( 0 );
+                    for_touching( grid, offsets, xs, phase_s, h, b,
+                                  [&]( const int s, const vec_type&, const Scalar r ) {
+                                      const Scalar ws = w.value( r );
+                                      if ( ws > closest &&
+                                           squared_norm( normal( s ) ) > Scalar( 0 ) &&
+                                           contact_surface( normal( s ), lead, surfaces ) < 0 )
+                                      {
+                                          closest = ws;
+                                          lead[surfaces] = normal( s );
+                                      }
+                                  } );
+                    if ( !( closest > Scalar( 0 ) ) )
+                        break;
+                }
+                // Touching buried particles only (deep in a wall): one surface, all of them.
+                surfaces = surfaces > 0 ? surfaces : 1;
+                flag( b ) = 1 + surfaces;       // read by the load reduction, for both sides
+                Scalar phi[Dim], lightest[Dim]; // lightest: touched body particle
+                vec_type grad[Dim], wall_v[Dim];
+                for ( int g = 0; g < Dim; ++g )
+                {
+                    phi[g] = lightest[g] = Scalar( 0 );
+                    grad[g] = wall_v[g] = vec_type::zero();
+                }
                 for_touching( grid, offsets, xs, phase_s, h, b,
                               [&]( const int s, const vec_type& d, const Scalar r ) {
+                                  const int g = contact_surface_of( normal( s ), lead, surfaces );
                                   const Scalar ws = w.value( r );
-                                  phi += ws;
-                                  grad += w.gradient( d, r );
-                                  wall_v += vs( s ) * ws;
+                                  phi[g] += ws;
+                                  grad[g] += w.gradient( d, r );
+                                  wall_v[g] += vs( s ) * ws;
                                   const Scalar other = particle_mass( phase_s( s ) );
                                   if ( other > Scalar( 0 ) &&
-                                       !( lightest > Scalar( 0 ) && lightest < other ) )
-                                      lightest = other;
+                                       !( lightest[g] > Scalar( 0 ) && lightest[g] < other ) )
+                                      lightest[g] = other;
                               } );
-                const Scalar slope = v0 * norm( grad );
-                if ( !( v0 * phi > coverage ) || !( slope > Scalar( 0 ) ) )
-                    return;
-                const Scalar gap = kmath::fmin( ( v0 * phi - coverage ) / slope, dx );
-                const vec_type n = grad * ( Scalar( -1 ) / norm( grad ) );
-                const vec_type u = vs( b ) - wall_v * ( Scalar( 1 ) / phi );
-                const Scalar un = dot( u, n );
-                const Scalar push = omega * omega * gap - damping * un;
-                if ( !( push > Scalar( 0 ) ) )
-                    return;
-                const Scalar mass = lightest > Scalar( 0 ) ? m * lightest / ( m + lightest ) : m;
-                kappa( b ) = mass * push / slope;
-                weight( b ) = phi;
                 const Scalar mu = friction( phase_s( b ) );
-                const vec_type ut = u - n * un;
-                const Scalar slip = norm( ut );
-                if ( mu > Scalar( 0 ) && slip > Scalar( 0 ) )
-                    shear( b ) = ut * ( -kmath::fmin( mu * push, damping * slip ) * mass / slip );
+                for ( int g = 0; g < surfaces; ++g )
+                {
+                    leader( b, g ) = lead[g];
+                    const Scalar slope = v0 * norm( grad[g] );
+                    if ( !( v0 * phi[g] > coverage ) || !( slope > Scalar( 0 ) ) )
+                        continue;
+                    const Scalar gap = kmath::fmin( ( v0 * phi[g] - coverage ) / slope, dx );
+                    const vec_type n = grad[g] * ( Scalar( -1 ) / norm( grad[g] ) );
+                    const vec_type u = vs( b ) - wall_v[g] * ( Scalar( 1 ) / phi[g] );
+                    const Scalar un = dot( u, n );
+                    const Scalar push = omega * omega * gap - damping * un;
+                    if ( !( push > Scalar( 0 ) ) )
+                        continue;
+                    const Scalar mass =
+                        lightest[g] > Scalar( 0 ) ? m * lightest[g] / ( m + lightest[g] ) : m;
+                    kappa( b, g ) = mass * push / slope;
+                    weight( b, g ) = phi[g];
+                    const vec_type ut = u - n * un;
+                    const Scalar slip = norm( ut );
+                    if ( mu > Scalar( 0 ) && slip > Scalar( 0 ) )
+                        shear( b, g ) =
+                            ut * ( -kmath::fmin( mu * push, damping * slip ) * mass / slip );
+                }
             } );
         for ( std::size_t k = 0; k < _bodies.size(); ++k )
         {
@@ -907,28 +1004,69 @@ class PcisphSolver
             const int phase = _config.floating_bodies[k].phase;
             const vec_type centre = body.template pose<Dim, Scalar>().centre;
             sum_loads(
-                "pfsph::PcisphSolver::measure_contact_loads",
-                Kokkos::RangePolicy<execution_space>( _space, 0, ns ), body.contact_force,
+                "pfsph::PcisphSolver::measure_contact_loads", range, body.contact_force,
                 body.contact_torque,
                 KOKKOS_LAMBDA( const int b, double& fx, double& fy, double& fz, double& tx,
                                double& ty, double& tz ) PFSPH_INLINE_CALLS {
-                    if ( phase_s( b ) != phase )
+                    if ( phase_s( b ) != phase || flag( b ) == 0 )
                         return;
                     const vec_type xb = xs( b );
-                    const Scalar kb = kappa( b );
-                    vec_type f = shear( b );
-                    for_touching( grid, offsets, xs, phase_s, h, b,
-                                  [&]( const int s, const vec_type& d, const Scalar r ) {
-                                      // 0 for walls and untouched particles
-                                      const Scalar ks = kappa( s );
-                                      if ( kb > Scalar( 0 ) || ks > Scalar( 0 ) )
-                                          f -= w.gradient( d, r ) * ( ( kb + ks ) * v0 );
-                                      if ( ks > Scalar( 0 ) )
-                                          f -= shear( s ) * ( w.value( r ) / weight( s ) );
-                                  } );
+                    vec_type lead_b[Dim];
+                    vec_type f = vec_type::zero();
+                    const int surfaces_b = flag( b ) - 1;
+                    for ( int g = 0; g < Dim; ++g )
+                    {
+                        lead_b[g] = leader( b, g );
+                        f += shear( b, g );
+                    }
+                    for_touching(
+                        grid, offsets, xs, phase_s, h, b,
+                        [&]( const int s, const vec_type& d, const Scalar r ) {
+                            const Scalar kb =
+                                kappa( b, contact_surface_of( normal( s ), lead_b, surfaces_b ) );
+                            // s's side (0 for walls and untouched particles): the surface that
+                            // b lies on in s's view
+                            vec_type lead_s[Dim];
+                            for ( int g = 0; g < Dim; ++g )
+                                lead_s[g] = leader( s, g );
+                            const int surfaces_s =
+                                particle_mass( phase_s( s ) ) > Scalar( 0 ) ? flag( s ) - 1 : 0;
+                            const int gs = surfaces_s > 0 ? contact_surface_of( normal( b ), lead_s,
+                                                                                surfaces_s )
+                                                          : 0;
+                            const Scalar ks = kappa( s, gs );
+                            if ( kb > Scalar( 0 ) || ks > Scalar( 0 ) )
+                                f -= w.gradient( d, r ) * ( ( kb + ks ) * v0 );
+                            if ( ks > Scalar( 0 ) )
+                                f -= shear( s, gs ) * ( w.value( r ) / weight( s, gs ) );
+                        } );
                     add_load( f, xb - centre, fx, fy, fz, tx, ty, tz );
                 } );
         }
+    }
+
+    //! The surface, of the first `surfaces` with leading normals `lead`, that a solid particle
+    //! of outward normal `n` belongs to: the first leader within 40 degrees of n; a buried
+    //! particle (n = 0) belongs to the first; -1 for none. A flat wall is one surface; the
+    //! floor and the side wall of a concave corner are two (their normals 90 degrees apart;
+    //! the corner's own particles, at 45, belong to the last), so their coverages do not add.
+    KOKKOS_INLINE_FUNCTION static int contact_surface( const vec_type& n, const vec_type* lead,
+                                                       const int surfaces )
+    {
+        if ( surfaces > 0 && !( squared_norm( n ) > Scalar( 0 ) ) )
+            return 0;
+        for ( int g = 0; g < surfaces; ++g )
+            if ( dot( n, lead[g] ) >= Scalar( 0.5 ) )
+                return g;
+        return -1;
+    }
+
+    //! contact_surface(), the last surface for a particle within 40 degrees of none.
+    KOKKOS_INLINE_FUNCTION static int contact_surface_of( const vec_type& n, const vec_type* lead,
+                                                          const int surfaces )
+    {
+        const int g = contact_surface( n, lead, surfaces );
+        return g < 0 ? surfaces - 1 : g;
     }
 
     //! Calls f(s, x_b - x_s, r) for the solid particles s within h of solid particle b that
@@ -1932,9 +2070,15 @@ class PcisphSolver
     scalar_view _body_particle_mass; //!< per phase: a floating body's mass per particle, else 0
     scalar_view _body_friction;      //!< per phase: a floating body's friction coefficient, else 0
     Scalar _contact_coverage = 0;    //!< phi_c of measure_contact_loads (with bodies only)
-    scalar_view _contact_kappa;      //!< per solid: its contact penalty kappa (bodies only)
-    vector_view _contact_friction;   //!< per solid: its friction force (bodies only)
-    scalar_view _contact_weight;     //!< per solid: sum_s W of what it touches (bodies only)
+    //! Per solid and contact surface (bodies only): the penalty kappa, the friction force, the
+    //! surface's sum_s W, its leading normal; per solid: its outward normal and whether a body
+    //! particle touches it this step.
+    surface_scalars _contact_kappa;
+    surface_vectors _contact_friction;
+    surface_scalars _contact_weight;
+    surface_vectors _contact_leader;
+    vector_view _contact_normal;
+    index_view _contact_flag;
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
     rows_type _fluid_rows, _solid_rows;
