@@ -87,6 +87,8 @@ class PcisphSolver
     using table_view = Kokkos::View<Scalar**, Kokkos::LayoutRight, memory_space>;
     //! Per solid particle, a value for each of its contact surfaces (measure_contact_loads).
     using surface_scalars = Kokkos::View<Scalar* [Dim], Kokkos::LayoutRight, memory_space>;
+    //! Per solid particle, the fluid's force on it, in double (measure_body_loads).
+    using load_view = Kokkos::View<double* [Dim], Kokkos::LayoutRight, memory_space>;
     using surface_vectors = Kokkos::View<vec_type* [Dim], Kokkos::LayoutRight, memory_space>;
     using motion_type = SolidMotion<Dim, Scalar>;
     using pose_type = RigidPose<Dim, Scalar>;
@@ -404,6 +406,7 @@ class PcisphSolver
         _contact_friction = _contact_leader = surface_vectors();
         _contact_normal = vector_view();
         _contact_flag = index_view();
+        _body_load = load_view();
         if ( !_bodies.empty() )
         {
             _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
@@ -427,6 +430,7 @@ class PcisphSolver
             _contact_leader = surface_vectors( "pfsph::PcisphSolver::contact_leader", ns );
             _contact_normal = vector_view( "pfsph::PcisphSolver::contact_normal", ns );
             _contact_flag = index_view( "pfsph::PcisphSolver::contact_flag", ns );
+            _body_load = load_view( "pfsph::PcisphSolver::body_load", ns );
         }
 
         // The grid covers the domain and every solid particle, moving ones wherever their
@@ -733,7 +737,8 @@ class PcisphSolver
 
     //! Adds the force f acting at `arm` from a body's centre, and its torque, to the body's six
     //! load sums (three components whatever the dimension).
-    KOKKOS_INLINE_FUNCTION static void add_load( const vec_type& f, const vec_type& arm, double& fx,
+    template <class Force3>
+    KOKKOS_INLINE_FUNCTION static void add_load( const Force3& f, const vec_type& arm, double& fx,
                                                  double& fy, double& fz, double& tx, double& ty,
                                                  double& tz )
     {
@@ -769,7 +774,9 @@ class PcisphSolver
     //! the pressure, viscous wall and pair accelerations that the body's particles give the fluid
     //! (times the fluid particles' masses), summed with their torques about the body's centre.
     //! The pair forces are taken at the start positions and without the anisotropic filter.
-    //! One reduction over the fluid's solid rows per body.
+    //! One pass over the fluid's solid rows scatters each body particle's load (in double), then
+    //! one sum over the solid particles per body: the fluid is walked once whatever the number
+    //! of bodies (one walk per body before: 0.05 ms per body per step at 12k fluid in 2D).
     void measure_body_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_body_loads" );
@@ -778,51 +785,70 @@ class PcisphSolver
         const Scalar eps = Scalar( 0.01 ) * c.h * c.h;
         const Scalar inv_gamma = Scalar( 1 ) / _gradient_normalisation;
         const bool local_gamma = _config.local_gradient_normalisation;
+        const auto particle_mass = _body_particle_mass; // per phase; 0: not a floating body
+        const auto load = _body_load;
+        Kokkos::deep_copy( _space, load, 0.0 );
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::measure_body_loads", fluid_range(),
+            KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
+                const vec_type xi = c.x( i );
+                const vec_type vi = c.v( i );
+                const int pi = c.phase( i );
+                const Scalar rho0 = c.rest_density( pi );
+                const Scalar ti = c.density( i );
+                const Scalar pi_ = c.p( i ) / ( ti * ti );
+                const Scalar inv_gi = local_gamma ? c.inv_gamma_i( i ) : inv_gamma;
+                const Scalar scale = c.wall_pressure_scale( pi_, inv_gi, rho0 );
+                const Scalar mass = rho0 * c.v0;
+                // The body particle's share: -m_i a_ib.
+                const auto add = [&]( const int b, const vec_type& a ) {
+                    for ( int d = 0; d < Dim; ++d )
+                        pfsph::atomic_add( &load( b, d ), -double( mass ) * double( a[d] ) );
+                };
+                c.solid_rows.for_near_slots( i, [&]( const int kk, const int b ) {
+                    if ( !( particle_mass( c.phase_b( b ) ) > Scalar( 0 ) ) )
+                        return;
+                    vec_type a = c.wall_pressure_term( i, kk, b, xi, pi_ ) * scale;
+                    if ( visc_b > Scalar( 0 ) )
+                    {
+                        const vec_type d = xi - c.xb( b );
+                        a += c.viscous_wall_term(
+                            c.start_gradient( c.solid_grad, c.xb, i, kk, b, xi ), d, norm( d ), vi,
+                            b, visc_b, eps );
+                    }
+                    add( b, a );
+                } );
+                if ( Force::enabled )
+                    c.solid_rows.for_all( i, [&]( const int b ) {
+                        const int phase = c.phase_b( b );
+                        if ( !( particle_mass( phase ) > Scalar( 0 ) ) )
+                            return;
+                        const vec_type d = xi - c.xb( b );
+                        const Scalar r = norm( d );
+                        if ( r > Scalar( 0 ) )
+                            add( b, c.pair_acceleration(
+                                        d, r, c.solid_coupling( pi, phase ) * c.vb( b ) ) );
+                    } );
+            } );
+        const auto xs = _solid.x;
+        const auto phase_s = _solid.phase;
         for ( std::size_t k = 0; k < _bodies.size(); ++k )
         {
             FloatingBodyState& body = _bodies[k];
             const int phase = _config.floating_bodies[k].phase;
             const vec_type centre = body.template pose<Dim, Scalar>().centre;
             sum_loads(
-                "pfsph::PcisphSolver::measure_body_loads", fluid_range(), body.force, body.torque,
-                KOKKOS_LAMBDA( const int i, double& fx, double& fy, double& fz, double& tx,
-                               double& ty, double& tz ) PFSPH_INLINE_CALLS {
-                    const vec_type xi = c.x( i );
-                    const vec_type vi = c.v( i );
-                    const int pi = c.phase( i );
-                    const Scalar rho0 = c.rest_density( pi );
-                    const Scalar ti = c.density( i );
-                    const Scalar pi_ = c.p( i ) / ( ti * ti );
-                    const Scalar inv_gi = local_gamma ? c.inv_gamma_i( i ) : inv_gamma;
-                    const Scalar scale = c.wall_pressure_scale( pi_, inv_gi, rho0 );
-                    const Scalar mass = rho0 * c.v0;
-                    // The body's share: -m_i a_ib at x_b, torque (x_b - centre) x f.
-                    const auto add = [&]( const int b, const vec_type& a ) {
-                        add_load( a * ( -mass ), c.xb( b ) - centre, fx, fy, fz, tx, ty, tz );
-                    };
-                    c.solid_rows.for_near_slots( i, [&]( const int kk, const int b ) {
-                        if ( c.phase_b( b ) != phase )
-                            return;
-                        vec_type a = c.wall_pressure_term( i, kk, b, xi, pi_ ) * scale;
-                        if ( visc_b > Scalar( 0 ) )
-                        {
-                            const vec_type d = xi - c.xb( b );
-                            a += c.viscous_wall_term(
-                                c.start_gradient( c.solid_grad, c.xb, i, kk, b, xi ), d, norm( d ),
-                                vi, b, visc_b, eps );
-                        }
-                        add( b, a );
-                    } );
-                    if ( Force::enabled )
-                        c.solid_rows.for_all( i, [&]( const int b ) {
-                            if ( c.phase_b( b ) != phase )
-                                return;
-                            const vec_type d = xi - c.xb( b );
-                            const Scalar r = norm( d );
-                            if ( r > Scalar( 0 ) )
-                                add( b, c.pair_acceleration(
-                                            d, r, c.solid_coupling( pi, phase ) * c.vb( b ) ) );
-                        } );
+                "pfsph::PcisphSolver::sum_body_loads",
+                Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ), body.force,
+                body.torque,
+                KOKKOS_LAMBDA( const int b, double& fx, double& fy, double& fz, double& tx,
+                               double& ty, double& tz ) {
+                    if ( phase_s( b ) != phase )
+                        return;
+                    Vec<Dim, double> f;
+                    for ( int d = 0; d < Dim; ++d )
+                        f[d] = load( b, d );
+                    add_load( f, xs( b ) - centre, fx, fy, fz, tx, ty, tz );
                 } );
             body.load_dt = double( dt );
         }
@@ -2079,6 +2105,7 @@ class PcisphSolver
     surface_vectors _contact_leader;
     vector_view _contact_normal;
     index_view _contact_flag;
+    load_view _body_load; //!< per solid: the fluid's force on it (bodies only)
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
     rows_type _fluid_rows, _solid_rows;
