@@ -431,6 +431,16 @@ class PcisphSolver
             _contact_normal = vector_view( "pfsph::PcisphSolver::contact_normal", ns );
             _contact_flag = index_view( "pfsph::PcisphSolver::contact_flag", ns );
             _body_load = load_view( "pfsph::PcisphSolver::body_load", ns );
+            const int nb = static_cast<int>( _bodies.size() );
+            _body_sums = decltype( _body_sums )( "pfsph::PcisphSolver::body_sums", nb );
+            _body_centres = decltype( _body_centres )( "pfsph::PcisphSolver::body_centres", nb );
+            _body_of_phase = index_view( "pfsph::PcisphSolver::body_of_phase", np );
+            auto body_of = Kokkos::create_mirror_view( _body_of_phase );
+            for ( int a = 0; a < np; ++a )
+                body_of( a ) = -1;
+            for ( int k = 0; k < nb; ++k )
+                body_of( _config.floating_bodies[k].phase ) = k;
+            Kokkos::deep_copy( _body_of_phase, body_of );
         }
 
         // The grid covers the domain and every solid particle, moving ones wherever their
@@ -752,18 +762,6 @@ class PcisphSolver
         tz += double( arm[0] ) * double( f[1] ) - double( arm[1] ) * double( f[0] );
     }
 
-    //! Runs `f(i, fx, fy, fz, tx, ty, tz)` over `policy`, summing a body's force and torque
-    //! (three components each whatever the dimension) into `force` and `torque`.
-    template <class Policy, class F>
-    static void sum_loads( const char* label, const Policy& policy, Vec<3, double>& force,
-                           Vec<3, double>& torque, const F& f )
-    {
-        Kokkos::parallel_reduce( label, policy, f, Kokkos::Sum<double>( force[0] ),
-                                 Kokkos::Sum<double>( force[1] ), Kokkos::Sum<double>( force[2] ),
-                                 Kokkos::Sum<double>( torque[0] ), Kokkos::Sum<double>( torque[1] ),
-                                 Kokkos::Sum<double>( torque[2] ) );
-    }
-
     //! True when some solid phase moves (solid_motions or floating_bodies).
     bool moves_solids() const
     {
@@ -830,28 +828,8 @@ class PcisphSolver
                                         d, r, c.solid_coupling( pi, phase ) * c.vb( b ) ) );
                     } );
             } );
-        const auto xs = _solid.x;
-        const auto phase_s = _solid.phase;
-        for ( std::size_t k = 0; k < _bodies.size(); ++k )
-        {
-            FloatingBodyState& body = _bodies[k];
-            const int phase = _config.floating_bodies[k].phase;
-            const vec_type centre = body.template pose<Dim, Scalar>().centre;
-            sum_loads(
-                "pfsph::PcisphSolver::sum_body_loads",
-                Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ), body.force,
-                body.torque,
-                KOKKOS_LAMBDA( const int b, double& fx, double& fy, double& fz, double& tx,
-                               double& ty, double& tz ) {
-                    if ( phase_s( b ) != phase )
-                        return;
-                    Vec<Dim, double> f;
-                    for ( int d = 0; d < Dim; ++d )
-                        f[d] = load( b, d );
-                    add_load( f, xs( b ) - centre, fx, fy, fz, tx, ty, tz );
-                } );
+        for ( FloatingBodyState& body : _bodies )
             body.load_dt = double( dt );
-        }
         measure_contact_loads( dt );
     }
 
@@ -879,7 +857,8 @@ class PcisphSolver
     //! coverage is penalised on its own, so the floor and side wall of a concave corner do not
     //! add up to a push out of it (with one sum a frictionless box at rest in the corner left
     //! it at 0.22 m/s); a flat wall or face is one surface, as before. Passes: the normals of
-    //! the touched solids, the penalties of all body particles, one load reduction per body.
+    //! the touched solids, the penalties of all body particles, then one pass over the solid
+    //! particles that sums every body's contact and fluid loads (measure_body_loads' scatter).
     void measure_contact_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_contact_loads" );
@@ -1024,19 +1003,32 @@ class PcisphSolver
                             ut * ( -kmath::fmin( mu * push, damping * slip ) * mass / slip );
                 }
             } );
+        // Every body's fluid and contact force and torque in one pass over the solid particles
+        // (atomic adds into 12 doubles per body).
+        auto centres_host = Kokkos::create_mirror_view( _body_centres );
         for ( std::size_t k = 0; k < _bodies.size(); ++k )
-        {
-            FloatingBodyState& body = _bodies[k];
-            const int phase = _config.floating_bodies[k].phase;
-            const vec_type centre = body.template pose<Dim, Scalar>().centre;
-            sum_loads(
-                "pfsph::PcisphSolver::measure_contact_loads", range, body.contact_force,
-                body.contact_torque,
-                KOKKOS_LAMBDA( const int b, double& fx, double& fy, double& fz, double& tx,
-                               double& ty, double& tz ) PFSPH_INLINE_CALLS {
-                    if ( phase_s( b ) != phase || flag( b ) == 0 )
-                        return;
-                    const vec_type xb = xs( b );
+            centres_host( k ) = _bodies[k].template pose<Dim, Scalar>().centre;
+        Kokkos::deep_copy( _body_centres, centres_host );
+        Kokkos::deep_copy( _space, _body_sums, 0.0 );
+        const auto centres = _body_centres;
+        const auto sums = _body_sums;
+        const auto body_of = _body_of_phase;
+        const auto load = _body_load;
+        Kokkos::parallel_for(
+            "pfsph::PcisphSolver::sum_body_loads", range,
+            KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
+                const int k = body_of( phase_s( b ) );
+                if ( k < 0 )
+                    return;
+                const vec_type xb = xs( b );
+                const vec_type arm = xb - centres( k );
+                double fluid[6] = { 0, 0, 0, 0, 0, 0 }, contact[6] = { 0, 0, 0, 0, 0, 0 };
+                Vec<Dim, double> fl;
+                for ( int d = 0; d < Dim; ++d )
+                    fl[d] = load( b, d );
+                add_load( fl, arm, fluid[0], fluid[1], fluid[2], fluid[3], fluid[4], fluid[5] );
+                if ( flag( b ) != 0 )
+                {
                     vec_type lead_b[Dim];
                     vec_type f = vec_type::zero();
                     const int surfaces_b = flag( b ) - 1;
@@ -1066,13 +1058,31 @@ class PcisphSolver
                             if ( ks > Scalar( 0 ) )
                                 f -= shear( s, gs ) * ( w.value( r ) / weight( s, gs ) );
                         } );
-                    add_load( f, xb - centre, fx, fy, fz, tx, ty, tz );
-                } );
-        }
+                    add_load( f, arm, contact[0], contact[1], contact[2], contact[3], contact[4],
+                              contact[5] );
+                }
+                for ( int q = 0; q < 6; ++q )
+                {
+                    if ( fluid[q] != 0.0 )
+                        pfsph::atomic_add( &sums( k, q ), fluid[q] );
+                    if ( contact[q] != 0.0 )
+                        pfsph::atomic_add( &sums( k, 6 + q ), contact[q] );
+                }
+            } );
+        auto sums_host = Kokkos::create_mirror_view( _body_sums );
+        Kokkos::deep_copy( sums_host, _body_sums );
+        for ( std::size_t k = 0; k < _bodies.size(); ++k )
+            for ( int q = 0; q < 3; ++q )
+            {
+                _bodies[k].force[q] = sums_host( k, q );
+                _bodies[k].torque[q] = sums_host( k, 3 + q );
+                _bodies[k].contact_force[q] = sums_host( k, 6 + q );
+                _bodies[k].contact_torque[q] = sums_host( k, 9 + q );
+            }
     }
 
     //! The surface, of the first `surfaces` with leading normals `lead`, that a solid particle
-    //! of outward normal `n` belongs to: the first leader within 40 degrees of n; a buried
+    //! of outward normal `n` belongs to: the first leader within 60 degrees of n; a buried
     //! particle (n = 0) belongs to the first; -1 for none. A flat wall is one surface; the
     //! floor and the side wall of a concave corner are two (their normals 90 degrees apart;
     //! the corner's own particles, at 45, belong to the last), so their coverages do not add.
@@ -1087,7 +1097,7 @@ class PcisphSolver
         return -1;
     }
 
-    //! contact_surface(), the last surface for a particle within 40 degrees of none.
+    //! contact_surface(), the last surface for a particle within 60 degrees of none.
     KOKKOS_INLINE_FUNCTION static int contact_surface_of( const vec_type& n, const vec_type* lead,
                                                           const int surfaces )
     {
@@ -2106,6 +2116,11 @@ class PcisphSolver
     vector_view _contact_normal;
     index_view _contact_flag;
     load_view _body_load; //!< per solid: the fluid's force on it (bodies only)
+    //! Per body: its fluid force and torque, contact force and torque (12 doubles), its centre;
+    //! per phase: the body it is, or -1 (bodies only)
+    Kokkos::View<double* [12], Kokkos::LayoutRight, memory_space> _body_sums;
+    Kokkos::View<vec_type*, Kokkos::LayoutRight, memory_space> _body_centres;
+    index_view _body_of_phase;
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
     rows_type _fluid_rows, _solid_rows;
