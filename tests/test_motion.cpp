@@ -794,6 +794,22 @@ TYPED_TEST( MotionTest, BodiesCollideAndKeepTheirMomentum )
     EXPECT_LT( restitution, 1.0 );
 }
 
+//! The contact tests' configuration (no fluid, steps of 1 ms): phase 2 a floating box of
+//! 2000 kg/m^Dim with friction coefficient mu, started at vx along x.
+template <int Dim, class S>
+pfsph::PcisphConfig<Dim, S> box_on_the_floor( const double dx, const double mu, const double vx )
+{
+    auto config = config_for<Dim, S>( dx, -0.04, 0.34 );
+    config.dt_max = config.dt_min = S( 1e-3 );
+    pfsph::FloatingBody body;
+    body.phase = 2;
+    body.density = 2000;
+    body.friction = mu;
+    body.velocity[0] = vx;
+    config.floating_bodies.push_back( body );
+    return config;
+}
+
 //! A box pushed along a flat floor (no fluid): without friction it slides on (the floor's
 //! lattice does not catch it: the contact sees the wall as a smooth surface), with Coulomb
 //! friction mu it stops after v0^2 / (2 mu g) in v0 / (mu g), upright, resting on the floor.
@@ -810,15 +826,7 @@ TYPED_TEST( MotionTest, SlidingBoxStopsByCoulombFriction )
         layout.solid( lo, hi, 1 );
         bounds<Dim>( lo, hi, 5, 15, 1, 5, 0, 6 ); // 10 x (4 x) 6, resting on it
         layout.solid( lo, hi, 2 );
-        auto config = config_for<Dim, S>( dx, -0.04, 0.34 );
-        config.dt_max = config.dt_min = S( 1e-3 );
-        pfsph::FloatingBody body;
-        body.phase = 2;
-        body.density = 2000;
-        body.friction = mu;
-        body.velocity[0] = v0;
-        config.floating_bodies.push_back( body );
-        Solver<TypeParam> solver( config, phases );
+        Solver<TypeParam> solver( box_on_the_floor<Dim, S>( dx, mu, v0 ), phases );
         solver.set_particles( {}, {}, {}, layout.solid_x, layout.solid_phase );
         const auto& state = solver.floating_bodies()[0];
         const double x0 = state.centre[0];
@@ -869,14 +877,7 @@ TYPED_TEST( MotionTest, BoxAtRestInACornerStaysThere )
         layout.solid( lo, hi, 1 );
         bounds<Dim>( lo, hi, 0, 10, 1, 5, 0, 6 ); // 10 x (4 x) 6, touching both
         layout.solid( lo, hi, 2 );
-        auto config = config_for<Dim, S>( dx, -0.04, 0.34 );
-        config.dt_max = config.dt_min = S( 1e-3 );
-        pfsph::FloatingBody body;
-        body.phase = 2;
-        body.density = 2000;
-        body.friction = mu;
-        config.floating_bodies.push_back( body );
-        Solver<TypeParam> solver( config, phases );
+        Solver<TypeParam> solver( box_on_the_floor<Dim, S>( dx, mu, 0.0 ), phases );
         solver.set_particles( {}, {}, {}, layout.solid_x, layout.solid_phase );
         const auto& state = solver.floating_bodies()[0];
         const double x0 = state.centre[0];

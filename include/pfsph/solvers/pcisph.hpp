@@ -87,9 +87,9 @@ class PcisphSolver
     using table_view = Kokkos::View<Scalar**, Kokkos::LayoutRight, memory_space>;
     //! Per solid particle, a value for each of its contact surfaces (measure_contact_loads).
     using surface_scalars = Kokkos::View<Scalar* [Dim], Kokkos::LayoutRight, memory_space>;
+    using surface_vectors = Kokkos::View<vec_type* [Dim], Kokkos::LayoutRight, memory_space>;
     //! Per solid particle, the fluid's force on it, in double (measure_body_loads).
     using load_view = Kokkos::View<double* [Dim], Kokkos::LayoutRight, memory_space>;
-    using surface_vectors = Kokkos::View<vec_type* [Dim], Kokkos::LayoutRight, memory_space>;
     using motion_type = SolidMotion<Dim, Scalar>;
     using pose_type = RigidPose<Dim, Scalar>;
     using pose_view = Kokkos::View<pose_type*, Kokkos::LayoutRight, memory_space>;
@@ -405,8 +405,10 @@ class PcisphSolver
         _contact_kappa = _contact_weight = surface_scalars();
         _contact_friction = _contact_leader = surface_vectors();
         _contact_normal = vector_view();
-        _contact_flag = index_view();
+        _contact_flag = _body_of_phase = index_view();
         _body_load = load_view();
+        _body_sums = decltype( _body_sums )();
+        _body_centres = decltype( _body_centres )();
         if ( !_bodies.empty() )
         {
             _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
@@ -772,9 +774,10 @@ class PcisphSolver
     //! the pressure, viscous wall and pair accelerations that the body's particles give the fluid
     //! (times the fluid particles' masses), summed with their torques about the body's centre.
     //! The pair forces are taken at the start positions and without the anisotropic filter.
-    //! One pass over the fluid's solid rows scatters each body particle's load (in double), then
-    //! one sum over the solid particles per body: the fluid is walked once whatever the number
-    //! of bodies (one walk per body before: 0.05 ms per body per step at 12k fluid in 2D).
+    //! One pass over the fluid's solid rows scatters each body particle's load (in double);
+    //! measure_contact_loads then sums every body's loads in one pass over the solid particles,
+    //! so the fluid is walked once whatever the number of bodies (once per body until session
+    //! 17: 0.04 ms per body per step at 12k fluid in 2D).
     void measure_body_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_body_loads" );
