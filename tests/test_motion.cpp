@@ -892,8 +892,50 @@ TYPED_TEST( MotionTest, BoxAtRestInACornerStaysThere )
         EXPECT_LT( std::fabs( height ), 0.05 );
         EXPECT_LT( tilt, 1e-3 );
         // measured (2D): 0.204 dx without friction (creeping at 0.013 m/s: the tank's corner
-        // particle tilts the floor's push), 0.002 dx with; 6.4 and 1.3 dx with one coverage
+        // particle tilts the floor's push), 0.001 dx with; 6.4 and 1.3 dx with one coverage
         EXPECT_LT( std::fabs( moved ), mu > 0 ? 0.05 : 0.5 );
+    }
+}
+
+//! A box at rest on the floor with gravity tilted by 20 degrees (an incline): with mu 0.5 >
+//! tan 20 static friction holds it (the damping-only law let it creep at 0.016 m/s); with mu 0.2
+//! it slides with Coulomb's acceleration g (sin - mu cos).
+TYPED_TEST( MotionTest, BoxOnAnInclineHoldsOrSlides )
+{
+    constexpr int Dim = TypeParam::dim;
+    using S = typename TypeParam::scalar_type;
+    const double dx = 0.01, g = 9.81, tilt = 20 * M_PI / 180, duration = 0.2;
+    for ( const double mu : { 0.5, 0.2 } )
+    {
+        Layout<Dim, S> layout( dx );
+        int lo[3], hi[3];
+        bounds<Dim>( lo, hi, -3, 63, -3, 9, -3, 0 ); // the floor, 3 layers, top face at 0
+        layout.solid( lo, hi, 1 );
+        bounds<Dim>( lo, hi, 5, 15, 1, 5, 0, 6 ); // 10 x (4 x) 6, resting on it
+        layout.solid( lo, hi, 2 );
+        auto config = box_on_the_floor<Dim, S>( dx, mu, 0.0 );
+        config.domain_hi[0] = S( 0.64 );
+        config.gravity = pfsph::Vec<Dim, S>::zero();
+        config.gravity[0] = S( g * std::sin( tilt ) );
+        config.gravity[Dim - 1] = S( -g * std::cos( tilt ) );
+        Solver<TypeParam> solver( config, phases );
+        solver.set_particles( {}, {}, {}, layout.solid_x, layout.solid_phase );
+        const auto& state = solver.floating_bodies()[0];
+        const double x0 = state.centre[0];
+        while ( solver.time() < duration )
+            ASSERT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+        const double moved = ( state.centre[0] - x0 ) / dx;
+        const double coulomb = g * ( std::sin( tilt ) - mu * std::cos( tilt ) ) * solver.time();
+        std::printf( "[ floating ] on a 20-degree incline, mu %.1f: moved %.3f dx in %.1f s, speed "
+                     "%.4f m/s (Coulomb %.4f m/s)\n",
+                     mu, moved, duration, state.velocity[0], coulomb > 0 ? coulomb : 0.0 );
+        if ( coulomb > 0 ) // measured 0.3046 / 0.3016 m/s (2D / 3D) against 0.3023
+        {
+            EXPECT_NEAR( state.velocity[0], coulomb, 0.03 * coulomb );
+            continue;
+        }
+        EXPECT_LT( std::fabs( moved ), 0.05 ); // measured (2D) 0.006 dx, stopped at 0.017 s
+        EXPECT_LT( norm( state.velocity ), 1e-4 );
     }
 }
 

@@ -403,7 +403,7 @@ class PcisphSolver
         // (only with bodies: the contact pass is their only reader)
         _body_particle_mass = _body_friction = scalar_view();
         _contact_kappa = _contact_weight = surface_scalars();
-        _contact_friction = _contact_leader = surface_vectors();
+        _contact_friction = _contact_leader = _contact_stick = _contact_buffer = surface_vectors();
         _contact_normal = vector_view();
         _contact_flag = _body_of_phase = index_view();
         _body_load = load_view();
@@ -430,6 +430,8 @@ class PcisphSolver
             _contact_friction = surface_vectors( "pfsph::PcisphSolver::contact_friction", ns );
             _contact_weight = surface_scalars( "pfsph::PcisphSolver::contact_weight", ns );
             _contact_leader = surface_vectors( "pfsph::PcisphSolver::contact_leader", ns );
+            _contact_stick = surface_vectors( "pfsph::PcisphSolver::contact_stick", ns );
+            _contact_buffer = surface_vectors( "pfsph::PcisphSolver::contact_buffer", ns );
             _contact_normal = vector_view( "pfsph::PcisphSolver::contact_normal", ns );
             _contact_flag = index_view( "pfsph::PcisphSolver::contact_flag", ns );
             _body_load = load_view( "pfsph::PcisphSolver::body_load", ns );
@@ -847,11 +849,13 @@ class PcisphSolver
     //! with the lightest body particle it touches (m_a m_b / (m_a + m_b)). That push is
     //! -kappa_b V0 grad phi, a sum of central pair forces -kappa_b V0 grad W_bs; each touched
     //! body particle takes the opposite, so between bodies the pair force is
-    //! -(kappa_a + kappa_b) V0 grad W_ab, equal and opposite. Friction opposes the sliding
-    //! velocity u_t: |f_t| = min(mu |f_n|, 2 zeta w m |u_t|) (Coulomb's law regularised below
-    //! the speed it would stop within a step: no static friction, a body on an incline creeps at
-    //! about g sin(theta) dt / 1.4), mu the body's coefficient; each touched body particle takes
-    //! the opposite share W_bs / sum_s W_bs. A flat wall's coverage varies by 1 % (2D) / 0.3 %
+    //! -(kappa_a + kappa_b) V0 grad W_ab, equal and opposite. Friction: a tangential spring per
+    //! body particle and surface, f_t = -m (w^2 xi + 2 zeta w u_t), xi stretched by u_t dt while
+    //! the contact lasts (projected on the tangent plane), capped at mu |f_n| (beyond it the body
+    //! slides and xi keeps the cap's stretch): Coulomb's static and kinetic friction, mu the
+    //! body's coefficient (with damping alone a body on an incline crept at (N / N_contact)
+    //! g sin(theta) dt / 1.4); each touched body particle takes the opposite share W_bs /
+    //! sum_s W_bs. A flat wall's coverage varies by 1 % (2D) / 0.3 %
     //! (3D) along it, so bodies slide over walls and each other (point contacts between
     //! particles, whose lattice bumps are 0.13 dx deep, lock lattices into each other).
     //! Surfaces: the touched solids are split by their outward normals (-grad of each one's
@@ -884,6 +888,7 @@ class PcisphSolver
         const auto shear = _contact_friction;
         const auto weight = _contact_weight;
         const auto leader = _contact_leader;
+        const auto stick = _contact_stick;
         const auto normal = _contact_normal;
         const auto flag = _contact_flag;
         const auto range = Kokkos::RangePolicy<execution_space>( _space, 0, ns );
@@ -928,10 +933,15 @@ class PcisphSolver
         Kokkos::parallel_for(
             "pfsph::PcisphSolver::contact_penalties", range,
             KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
+                // Last step's surfaces and springs (static friction), matched to this step's
+                // surfaces by their leaders below.
+                vec_type was_lead[Dim], was_stick[Dim];
                 for ( int g = 0; g < Dim; ++g )
                 {
+                    was_lead[g] = leader( b, g );
+                    was_stick[g] = stick( b, g );
                     kappa( b, g ) = weight( b, g ) = Scalar( 0 );
-                    shear( b, g ) = leader( b, g ) = vec_type::zero();
+                    shear( b, g ) = leader( b, g ) = stick( b, g ) = vec_type::zero();
                 }
                 const Scalar m = particle_mass( phase_s( b ) );
                 if ( !( m > Scalar( 0 ) ) || flag( b ) == 0 )
@@ -999,11 +1009,30 @@ class PcisphSolver
                         lightest[g] > Scalar( 0 ) ? m * lightest[g] / ( m + lightest[g] ) : m;
                     kappa( b, g ) = mass * push / slope;
                     weight( b, g ) = phi[g];
+                    if ( !( mu > Scalar( 0 ) ) )
+                        continue;
+                    // Friction: a tangential spring (stiffness m w^2, the regularised damping)
+                    // stretched by the sliding u_t dt while the contact lasts, capped at
+                    // mu |f_n|; beyond the cap it slides and the spring keeps the cap's stretch.
                     const vec_type ut = u - n * un;
-                    const Scalar slip = norm( ut );
-                    if ( mu > Scalar( 0 ) && slip > Scalar( 0 ) )
-                        shear( b, g ) =
-                            ut * ( -kmath::fmin( mu * push, damping * slip ) * mass / slip );
+                    vec_type xi = vec_type::zero();
+                    for ( int q = 0; q < Dim; ++q )
+                        if ( dot( was_lead[q], lead[g] ) >= Scalar( 0.5 ) )
+                        {
+                            xi = was_stick[q];
+                            break;
+                        }
+                    xi += ut * dt;
+                    xi -= n * dot( xi, n );
+                    vec_type f = ( xi * ( omega * omega ) + ut * damping ) * ( -mass );
+                    const Scalar cap = mu * push * mass, size = norm( f );
+                    if ( size > cap )
+                    {
+                        f = f * ( cap / size );
+                        xi = ( f * ( Scalar( -1 ) / mass ) - ut * damping ) * ( dt * dt );
+                    }
+                    shear( b, g ) = f;
+                    stick( b, g ) = xi;
                 }
             } );
         // Every body's fluid and contact force and torque in one pass over the solid particles
@@ -1201,6 +1230,21 @@ class PcisphSolver
             _solid_bins.bin( _space, _solid.x, ns );
             solid_type::gather( _space, _solid, _solid_buffer, _solid_bins.permutation(), ns );
             std::swap( _solid, _solid_buffer );
+            if ( !_bodies.empty() ) // the contacts' memory follows its particles
+                for ( surface_vectors* kept : { &_contact_leader, &_contact_stick } )
+                {
+                    const auto from = *kept;
+                    const auto to = _contact_buffer;
+                    const auto order = _solid_bins.permutation();
+                    Kokkos::parallel_for(
+                        "pfsph::PcisphSolver::sort_contacts",
+                        Kokkos::RangePolicy<execution_space>( _space, 0, ns ),
+                        KOKKOS_LAMBDA( const int b ) {
+                            for ( int g = 0; g < Dim; ++g )
+                                to( b, g ) = from( order( b ), g );
+                        } );
+                    std::swap( *kept, _contact_buffer );
+                }
             if ( _config.solid_volume == SolidVolume::akinci )
                 compute_solid_volumes();
         }
@@ -2116,6 +2160,8 @@ class PcisphSolver
     surface_vectors _contact_friction;
     surface_scalars _contact_weight;
     surface_vectors _contact_leader;
+    surface_vectors _contact_stick;  //!< the friction springs' stretch (static friction)
+    surface_vectors _contact_buffer; //!< for re-sorting the leaders and springs with the solids
     vector_view _contact_normal;
     index_view _contact_flag;
     load_view _body_load; //!< per solid: the fluid's force on it (bodies only)
