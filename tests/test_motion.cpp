@@ -810,6 +810,20 @@ pfsph::PcisphConfig<Dim, S> box_on_the_floor( const double dx, const double mu, 
     return config;
 }
 
+//! The contact tests' particles: a floor of 3 layers from x = -3 to `end` dx (top face at 0)
+//! and on it, phase 2, a box of 10 x (4 x) 6 dx from x = 5 dx.
+template <int Dim, class S>
+Layout<Dim, S> floor_and_box( const double dx, const int end )
+{
+    Layout<Dim, S> layout( dx );
+    int lo[3], hi[3];
+    bounds<Dim>( lo, hi, -3, end, -3, 9, -3, 0 );
+    layout.solid( lo, hi, 1 );
+    bounds<Dim>( lo, hi, 5, 15, 1, 5, 0, 6 );
+    layout.solid( lo, hi, 2 );
+    return layout;
+}
+
 //! A box pushed along a flat floor (no fluid): without friction it slides on (the floor's
 //! lattice does not catch it: the contact sees the wall as a smooth surface), with Coulomb
 //! friction mu it stops after v0^2 / (2 mu g) in v0 / (mu g), upright, resting on the floor.
@@ -820,12 +834,7 @@ TYPED_TEST( MotionTest, SlidingBoxStopsByCoulombFriction )
     const double dx = 0.01, v0 = 0.5, g = 9.81;
     for ( const double mu : { 0.0, 0.3 } )
     {
-        Layout<Dim, S> layout( dx );
-        int lo[3], hi[3];
-        bounds<Dim>( lo, hi, -3, 33, -3, 9, -3, 0 ); // the floor, 3 layers, top face at 0
-        layout.solid( lo, hi, 1 );
-        bounds<Dim>( lo, hi, 5, 15, 1, 5, 0, 6 ); // 10 x (4 x) 6, resting on it
-        layout.solid( lo, hi, 2 );
+        const auto layout = floor_and_box<Dim, S>( dx, 33 );
         Solver<TypeParam> solver( box_on_the_floor<Dim, S>( dx, mu, v0 ), phases );
         solver.set_particles( {}, {}, {}, layout.solid_x, layout.solid_phase );
         const auto& state = solver.floating_bodies()[0];
@@ -907,12 +916,7 @@ TYPED_TEST( MotionTest, BoxOnAnInclineHoldsOrSlides )
     const double dx = 0.01, g = 9.81, tilt = 20 * M_PI / 180, duration = 0.2;
     for ( const double mu : { 0.5, 0.2 } )
     {
-        Layout<Dim, S> layout( dx );
-        int lo[3], hi[3];
-        bounds<Dim>( lo, hi, -3, 63, -3, 9, -3, 0 ); // the floor, 3 layers, top face at 0
-        layout.solid( lo, hi, 1 );
-        bounds<Dim>( lo, hi, 5, 15, 1, 5, 0, 6 ); // 10 x (4 x) 6, resting on it
-        layout.solid( lo, hi, 2 );
+        const auto layout = floor_and_box<Dim, S>( dx, 63 );
         auto config = box_on_the_floor<Dim, S>( dx, mu, 0.0 );
         config.domain_hi[0] = S( 0.64 );
         config.gravity = pfsph::Vec<Dim, S>::zero();
