@@ -438,6 +438,8 @@ class PcisphSolver
             const int nb = static_cast<int>( _bodies.size() );
             _body_sums = decltype( _body_sums )( "pfsph::PcisphSolver::body_sums", nb );
             _body_centres = decltype( _body_centres )( "pfsph::PcisphSolver::body_centres", nb );
+            _body_sums_host = Kokkos::create_mirror_view( _body_sums );
+            _body_centres_host = Kokkos::create_mirror_view( _body_centres );
             _body_of_phase = index_view( "pfsph::PcisphSolver::body_of_phase", np );
             auto body_of = Kokkos::create_mirror_view( _body_of_phase );
             for ( int a = 0; a < np; ++a )
@@ -1037,10 +1039,9 @@ class PcisphSolver
             } );
         // Every body's fluid and contact force and torque in one pass over the solid particles
         // (atomic adds into 12 doubles per body).
-        auto centres_host = Kokkos::create_mirror_view( _body_centres );
         for ( std::size_t k = 0; k < _bodies.size(); ++k )
-            centres_host( k ) = _bodies[k].template pose<Dim, Scalar>().centre;
-        Kokkos::deep_copy( _body_centres, centres_host );
+            _body_centres_host( k ) = _bodies[k].template pose<Dim, Scalar>().centre;
+        Kokkos::deep_copy( _body_centres, _body_centres_host );
         Kokkos::deep_copy( _space, _body_sums, 0.0 );
         const auto centres = _body_centres;
         const auto sums = _body_sums;
@@ -1101,7 +1102,7 @@ class PcisphSolver
                         pfsph::atomic_add( &sums( k, 6 + q ), contact[q] );
                 }
             } );
-        auto sums_host = Kokkos::create_mirror_view( _body_sums );
+        const auto& sums_host = _body_sums_host;
         Kokkos::deep_copy( sums_host, _body_sums );
         for ( std::size_t k = 0; k < _bodies.size(); ++k )
             for ( int q = 0; q < 3; ++q )
@@ -2169,6 +2170,8 @@ class PcisphSolver
     //! per phase: the body it is, or -1 (bodies only)
     Kokkos::View<double* [12], Kokkos::LayoutRight, memory_space> _body_sums;
     Kokkos::View<vec_type*, Kokkos::LayoutRight, memory_space> _body_centres;
+    typename decltype( _body_sums )::HostMirror _body_sums_host; //!< allocated with the views,
+    typename decltype( _body_centres )::HostMirror _body_centres_host; //!< not in the step
     index_view _body_of_phase;
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
