@@ -1,8 +1,10 @@
 // Validation of the base solver against public references (shared/VALIDATION.md, cases 1-2):
-// hydrostatic tank (2D and 3D) and the Martin & Moyce dam break (2D); and of moving solids: a
-// piston wave maker against linear wave-maker theory (Biesel).
+// hydrostatic tank (2D and 3D) and the Martin & Moyce dam break (2D, without and with water's
+// surface tension); and of moving solids: a piston wave maker against linear wave-maker theory
+// (Biesel).
 #include "../examples/wave_flume.hpp"
 
+#include <pfsph/models/calibration.hpp>
 #include <pfsph/pfsph.hpp>
 
 #include <gtest/gtest.h>
@@ -337,38 +339,27 @@ TEST( HydrostaticTank2D, NoDriftOverTenThousandSteps )
     EXPECT_EQ( solver.removed_total(), 0 );
 }
 
-// Martin & Moyce (1952): front x/a against T = t sqrt(2 g / a), column a x 2a, T <= 3.
-// The reference series is their a = 2.25 in column (every Z is a quarter-inch mark divided
-// by 2.25 in) of water: Reynolds number sqrt(g a) a / nu = 4.3e4. The column here is
-// a = 0.146 m with the viscosity that gives the same Reynolds number (4.1e-6 m^2/s; the
-// Froude number is matched by T and Z), and the floor is no-slip with the same viscosity.
-TEST( DamBreak2D, FrontAgainstMartinMoyce )
+// Martin & Moyce (1952): front x/a against T = t sqrt(2 g / a), column a x 2a, T <= 3, on a
+// tank 4a x 3a at a/dx = 40. The reference series is their a = 2.25 in column of water (every Z
+// is a quarter-inch mark divided by 2.25 in). Returns the mean |Z / Z_MM - 1| over the 13
+// points and stores the largest in `worst`. The front is the largest x of the particles below
+// 0.1 a, plus dx / 2.
+template <class Solver>
+double martin_moyce_deviation( Solver& solver, double a, double dx, double& worst )
 {
-    constexpr int Dim = 2;
-    const double a = 0.146;
-    const int resolution = 40; // particles across the column
-    const double dx = a / resolution;
-    const int cells[Dim] = { 4 * resolution, 3 * resolution };
-    Tank<Dim, double> tank( dx, cells, 2 * resolution, resolution );
-    auto config = tank_config<Dim, double>( dx, cells );
-    config.viscosity = 4.1e-6;
-    config.boundary_viscosity = config.viscosity;
-    config.dt_max = 0.07 * dx;
-    PcisphSolver<Dim, double, Kokkos::DefaultExecutionSpace> solver( config, water_and_wall );
-    solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
-                          tank.solid_phase );
-
     const double t_ref[] = { 0.41, 0.84, 1.19, 1.43, 1.63, 1.83, 1.98,
                              2.20, 2.32, 2.51, 2.65, 2.83, 2.98 };
     const double z_ref[] = { 1.11, 1.22, 1.44, 1.67, 1.89, 2.11, 2.33,
                              2.56, 2.78, 3.00, 3.22, 3.44, 3.67 };
     const double t_scale = std::sqrt( 2 * 9.81 / a );
-    double sum = 0, worst = 0;
-    int k = 0;
-    while ( k < 13 )
+    double sum = 0;
+    worst = 0;
+    for ( int k = 0; k < 13; )
     {
         const StepReport r = solver.step();
-        ASSERT_EQ( r.status, StepReport::Status::ok ) << "t = " << solver.time();
+        EXPECT_EQ( r.status, StepReport::Status::ok ) << "t = " << solver.time();
+        if ( r.status != StepReport::Status::ok )
+            return 1.0;
         if ( solver.time() * t_scale < t_ref[k] )
             continue;
         auto x = to_host( solver.fluid().x );
@@ -384,16 +375,80 @@ TEST( DamBreak2D, FrontAgainstMartinMoyce )
         worst = std::max( worst, std::fabs( deviation ) );
         ++k;
     }
-    std::printf( "[dam break] mean |deviation| %.4f, max %.4f\n", sum / 13, worst );
-    // Measured 2026-12-14 (docs/SOLVER.md): mean 0.121, max 0.188 at a/dx = 40 (the same at
-    // a = 2.25 in with water's viscosity; 0.123 / 0.181 with nu = 1e-5 and a free-slip floor).
-    // The lead does not shrink with resolution, tolerance or wall friction at this Reynolds
-    // number; the simulated front shifted by T = 0.25 matches the experiment to 1.3% on
-    // average, consistent with a later start of the experiment (its release; not applied). The
-    // goal (mean within 10%) is not met; the gate holds the measured accuracy.
-    EXPECT_LT( sum / 13, 0.13 );
-    EXPECT_LT( worst, 0.21 );
     EXPECT_EQ( solver.removed_total(), 0 );
+    return sum / 13;
+}
+
+//! The dam break's column, tank and viscous settings for a column of width a: the Reynolds
+//! number sqrt(g a) a / nu = 4.3e4 of water at a = 2.25 in (nu = 1e-6 there, 4.1e-6 at
+//! a = 0.146 m), in the fluid and against the walls (no-slip floor).
+template <int Dim>
+PcisphConfig<Dim, double> dam_break_config( double a, double dx, const int cells[Dim] )
+{
+    auto config = tank_config<Dim, double>( dx, cells );
+    config.viscosity = 4.1e-6 * std::pow( a / 0.146, 1.5 );
+    config.boundary_viscosity = config.viscosity;
+    config.dt_max = 0.07 * dx;
+    return config;
+}
+
+// The pure PCISPH model (no interaction force) on a column a = 0.146 m at the experiment's
+// Reynolds number (the Froude number is matched by T and Z). Measured 2026-12-14
+// (docs/SOLVER.md): mean 0.121, max 0.188 at a/dx = 40 (the same at a = 2.25 in with water's
+// viscosity, and at a/dx = 80): the front leads the experiment, which no resolution, tolerance
+// or wall friction removes; the gate holds this measured accuracy.
+TEST( DamBreak2D, FrontWithoutSurfaceTensionLeads )
+{
+    constexpr int Dim = 2;
+    const double a = 0.146;
+    const int resolution = 40; // particles across the column
+    const double dx = a / resolution;
+    const int cells[Dim] = { 4 * resolution, 3 * resolution };
+    Tank<Dim, double> tank( dx, cells, 2 * resolution, resolution );
+    PcisphSolver<Dim, double, Kokkos::DefaultExecutionSpace> solver(
+        dam_break_config<Dim>( a, dx, cells ), water_and_wall );
+    solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
+                          tank.solid_phase );
+    double worst = 0;
+    const double mean = martin_moyce_deviation( solver, a, dx, worst );
+    std::printf( "[dam break] without surface tension: mean |deviation| %.4f, max %.4f\n", mean,
+                 worst );
+    EXPECT_LT( mean, 0.13 );
+    EXPECT_LT( worst, 0.21 );
+}
+
+// The experiment itself: the a = 2.25 in column of water, with water's viscosity (1e-6 m^2/s)
+// and surface tension (0.072 N/m, per unit depth in 2D) from the cosine force at the default k,
+// designed by the calibration, and a floor of c_wa / c_aa = 0.5 (Eq. 21's 90 degrees; static
+// drops at this setting stand at 102-108 degrees, docs/PAIRWISE_FORCE.md 7.5; Martin & Moyce
+// do not report their floor's wetting). Wetting the dry floor costs sigma (1 - cos theta) per
+// area, which slows the thin toe: measured 2026-12-16 (docs/SOLVER.md) mean 0.098, max 0.170
+// (0.122 / 0.193 at this scale without tension; 0.094 at a/dx = 80; 0.116 with sigma / 10).
+TEST( DamBreak2D, FrontAgainstMartinMoyceWithWaterSurfaceTension )
+{
+    constexpr int Dim = 2;
+    const double a = 0.05715; // 2.25 in
+    const int resolution = 40;
+    const double dx = a / resolution;
+    const int cells[Dim] = { 4 * resolution, 3 * resolution };
+    Tank<Dim, double> tank( dx, cells, 2 * resolution, resolution );
+    auto config = dam_break_config<Dim>( a, dx, cells );
+    const SurfaceTensionModel tension( Dim, ForceShape::cosine, dx );
+    config.interaction_radius_factor = tension.k();
+    const double c_aa = tension.cohesion_for( 0.072, 1000.0 );
+    CoefficientMatrix coefficients( 2 );
+    coefficients.set( 0, 0, c_aa );
+    coefficients.set( 0, 1, 0.5 * c_aa );
+    PcisphSolver<Dim, double, Kokkos::DefaultExecutionSpace, CubicSpline, CosineForce> solver(
+        config, water_and_wall, coefficients );
+    solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
+                          tank.solid_phase );
+    double worst = 0;
+    const double mean = martin_moyce_deviation( solver, a, dx, worst );
+    std::printf( "[dam break] with water's surface tension: mean |deviation| %.4f, max %.4f\n",
+                 mean, worst );
+    EXPECT_LT( mean, 0.10 ); // the goal (issue 2)
+    EXPECT_LT( worst, 0.18 );
 }
 
 //! The flume of both wave-maker tests: 3.5 m, the paddle ramped over 1 s, the first harmonic
