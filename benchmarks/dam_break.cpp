@@ -1,10 +1,13 @@
 //! \file dam_break.cpp
 //! Dam-break benchmark: time per step, particle-steps/s, neighbour pair visits/s, the
 //! per-stage breakdown, PCISPH iterations and peak memory of a 2D and a 3D dam break at three
-//! resolutions; with --accuracy, the surge front against Martin & Moyce (1952) at T = 1 and 2.
+//! resolutions; with --accuracy, the surge front against Martin & Moyce (1952): Z at T = 1 and
+//! 2 and the mean, max and rms relative deviation over their points up to --t-end, with the run's
+//! cost beside it (speed against error). --column, --no-slip, --surface-tension and
+//! --contact-angle run the experiment itself (a = 2.25 in of water: docs/SOLVER.md).
 //!
-//! Scene (a = 0.146 m, gravity along the last axis, walls: 3 layers of particles on the fluid
-//! lattice outside the tank, open top):
+//! Scene (a = 0.146 m unless --column, gravity along the last axis, walls: 3 layers of particles on
+//! the fluid lattice outside the tank, open top):
 //!   2D: water column a x 2a at the left wall of a tank 4a x 3a.
 //!   3D: water column a x a x 2a (x, y, z) at the left wall of a tank 4a x a x 3a; the column
 //!       spans the tank's depth, so the flow is the 2D one between two free-slip walls.
@@ -12,6 +15,8 @@
 //! See docs/BENCHMARKS.md.
 
 #include "bench_common.hpp"
+
+#include <pfsph/models/calibration.hpp>
 
 #include <iostream>
 #include <optional>
@@ -46,11 +51,19 @@ const char* usage = R"(usage: dam_break [options]
                          default on host backends), in a second run of --steps steps
                          (separate, default on CUDA: the timers fence after every stage), or off
   --accuracy             run each size to T = t sqrt(2 g / a) = --t-end (default 2) and compare
-                         the front with Martin & Moyce (default dims: 2)
+                         the front (the largest x of the fluid below 0.1 a) with Martin & Moyce
+                         (default dims: 2)
   --t-end T              end of the accuracy run in units of sqrt(a / 2g) (default 2)
+  --column A             column width a, m (default 0.146; Martin & Moyce's: 0.05715)
   --coefficient S        cosine-force strength: c_ww = S / (rho0 dx^Dim) (default 1)
   --wall-ratio R         c_w,wall = R c_ww (default 0.5)
-  --viscosity NU         kinematic viscosity, m^2/s (default 1e-5; walls free-slip)
+  --surface-tension SIGMA  design c_ww from a surface tension (N/m in 3D, N in 2D) through the
+                         calibration (SurfaceTensionModel) instead of --coefficient; needs
+                         --model cosine or full
+  --contact-angle THETA  with --surface-tension: the walls' c_wa from a contact angle (degrees,
+                         default 90) instead of --wall-ratio
+  --viscosity NU         kinematic viscosity, m^2/s (default 1e-5)
+  --no-slip              the viscosity acts against the walls too (default: free-slip walls)
   --threads N            host threads (passed to Kokkos)
   --out FILE             also write the results as JSON (FILE.json) or CSV (other names)
 )";
@@ -73,7 +86,10 @@ struct DamOptions
     double strength = 1.0;
     double wall_ratio = 0.5;
     double viscosity = 1e-5;
-    double a = 0.146; //!< column width, m
+    bool no_slip = false;
+    double surface_tension = 0; //!< > 0: c_ww designed from it (else `strength`)
+    double contact_angle = 90;  //!< with surface_tension: the walls' c_wa
+    double a = 0.146;           //!< column width, m
     double g = 9.81;
 };
 
@@ -118,7 +134,7 @@ pfsph::PcisphConfig<Dim, Scalar> dam_config( const Scene<Dim, Scalar>& s, const 
     c.gravity = pfsph::Vec<Dim, Scalar>::zero();
     c.gravity[Dim - 1] = Scalar( -o.g );
     c.viscosity = Scalar( o.viscosity );
-    c.boundary_viscosity = Scalar( 0 );
+    c.boundary_viscosity = Scalar( o.no_slip ? o.viscosity : 0.0 );
     c.solid_volume = pfsph::SolidVolume::rest;
     c.density_tolerance = Scalar( o.tolerance );
     c.min_iterations = o.min_iterations > 0 ? o.min_iterations : ( o.model == Model::full ? 3 : 2 );
@@ -134,15 +150,30 @@ pfsph::PcisphConfig<Dim, Scalar> dam_config( const Scene<Dim, Scalar>& s, const 
     return c;
 }
 
-//! x_front: the largest x of a fluid particle plus half a spacing (a particle's extent), so
-//! the initial column gives Z = 1.
+//! c_ww and c_w,wall: from --coefficient and --wall-ratio, or designed from a surface tension
+//! and a contact angle (cosine force at the default k, the calibration's measured lambda).
+template <int Dim>
+pfsph::CoefficientMatrix dam_coefficients( double dx, const DamOptions& o )
+{
+    if ( !( o.surface_tension > 0 ) )
+        return water_wall_coefficients<Dim>( dx, o.strength, o.wall_ratio );
+    const pfsph::SurfaceTensionModel tension( Dim, pfsph::ForceShape::cosine, dx );
+    const double c = tension.cohesion_for( o.surface_tension, 1000.0 );
+    const double wall = c * tension.adhesion_ratio_for( o.contact_angle );
+    return pfsph::CoefficientMatrix( 2, { c, wall, wall, 0.0 } );
+}
+
+//! x_front: the largest x of a fluid particle below 0.1 a plus half a spacing (a particle's
+//! extent), so the initial column gives Z = 1 (the test's front, tests/test_validation.cpp).
 template <class Solver>
-double front( const Solver& s, double dx )
+double front( const Solver& s, double dx, double a )
 {
     auto x = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.fluid().x );
+    constexpr int up = Solver::dim - 1;
     double m = 0;
     for ( int i = 0; i < s.fluid().count; ++i )
-        m = std::max( m, double( x( i )[0] ) );
+        if ( x( i )[up] < 0.1 * a )
+            m = std::max( m, double( x( i )[0] ) );
     return m + 0.5 * dx;
 }
 
@@ -173,7 +204,7 @@ void accuracy_run( Solver& s, const DamOptions& o, CaseResult& r )
         iters += rep.iterations;
         err += rep.density_error;
         const double T = s.time() * tscale;
-        const double Z = front( s, r.dx ) / o.a;
+        const double Z = front( s, r.dx, o.a ) / o.a;
         for ( std::size_t k = 0; k < marks.size(); ++k )
             if ( T_prev < marks[k] && T >= marks[k] )
                 z_at[k] = Z_prev + ( Z - Z_prev ) * ( marks[k] - T_prev ) / ( T - T_prev );
@@ -199,8 +230,8 @@ void accuracy_run( Solver& s, const DamOptions& o, CaseResult& r )
             r.extra_names.push_back( "Z_T" + fixed( marks[k], 1 ) );
             r.extra.emplace_back( z_at[k], martin_moyce_front( marks[k] ) );
         }
-    // RMS relative deviation at the table's points up to t_end (Z interpolated in the run).
-    double sq = 0;
+    // Relative deviations at the table's points up to t_end (Z interpolated in the run).
+    double sq = 0, sum = 0, worst = 0;
     int count = 0;
     for ( const auto& p : martin_moyce() )
     {
@@ -213,11 +244,21 @@ void accuracy_run( Solver& s, const DamOptions& o, CaseResult& r )
         const auto& B = series[k];
         const double z = A.second + ( B.second - A.second ) * ( p.first - A.first ) /
                                         std::max( 1e-300, B.first - A.first );
-        sq += ( z / p.second - 1 ) * ( z / p.second - 1 );
+        const double e = z / p.second - 1;
+        sq += e * e;
+        sum += std::fabs( e );
+        worst = std::max( worst, std::fabs( e ) );
         ++count;
     }
+    const double none = std::nan( "" );
     r.extra_names.push_back( "rms_rel_error_vs_martin_moyce" );
-    r.extra.emplace_back( count ? std::sqrt( sq / count ) : std::nan( "" ), std::nan( "" ) );
+    r.extra.emplace_back( count ? std::sqrt( sq / count ) : none, none );
+    r.extra_names.push_back( "mean_rel_error_vs_martin_moyce" );
+    r.extra.emplace_back( count ? sum / count : none, none );
+    r.extra_names.push_back( "max_rel_error_vs_martin_moyce" );
+    r.extra.emplace_back( count ? worst : none, none );
+    r.extra_names.push_back( "a_over_dx" );
+    r.extra.emplace_back( o.a / r.dx, none );
     r.extra_names.push_back( "run_wall_s" );
     r.extra.emplace_back( total, std::nan( "" ) );
     r.extra_names.push_back( "T_end" );
@@ -235,8 +276,7 @@ CaseResult run_case( const Scene<Solver::dim, typename Solver::scalar_type>& sce
     r.model = model_name( o.model );
     MemoryTracker::reset_peaks();
     const auto config = dam_config<Dim, Scalar>( scene, o );
-    Solver s( config, water_and_wall(),
-              water_wall_coefficients<Dim>( scene.dx, o.strength, o.wall_ratio ) );
+    Solver s( config, water_and_wall(), dam_coefficients<Dim>( scene.dx, o ) );
     s.set_particles( scene.fluid_x, scene.fluid_v, scene.fluid_phase, scene.solid_x,
                      scene.solid_phase );
     describe_solver( s, r );
@@ -285,9 +325,9 @@ void print_timing( const std::vector<CaseResult>& results, std::ostream& os )
 
 void print_accuracy( const std::vector<CaseResult>& results, std::ostream& os )
 {
-    Table t( { "dim", "model", "scalar", "fluid", "a/dx", "steps", "ms/step", "iters",
-               "density err", "Z(T=1)", "MM", "err", "Z(T=2)", "MM", "err", "rms rel err", "wall s",
-               "load 1m" } );
+    Table t( { "dim",   "model",       "scalar",    "fluid",   "a/dx",   "steps",  "ms/step",
+               "iters", "density err", "Z(T=1)",    "MM",      "err",    "Z(T=2)", "MM",
+               "err",   "mean |err|",  "max |err|", "rms err", "wall s", "load 1m" } );
     for ( const auto& r : results )
     {
         auto get = [&]( const std::string& name ) {
@@ -301,12 +341,23 @@ void print_accuracy( const std::vector<CaseResult>& results, std::ostream& os )
             return std::isnan( z.first ) ? std::string( "-" )
                                          : fixed( 100 * ( z.first / z.second - 1 ), 1 ) + "%";
         };
-        t.add( { std::to_string( r.dim ) + "D", r.model, r.scalar, std::to_string( r.fluid ),
-                 fixed( 0.146 / r.dx, 0 ), std::to_string( r.steps ), fixed( r.step_ms.mean, 2 ),
+        t.add( { std::to_string( r.dim ) + "D",
+                 r.model,
+                 r.scalar,
+                 std::to_string( r.fluid ),
+                 fixed( get( "a_over_dx" ).first, 0 ),
+                 std::to_string( r.steps ),
+                 fixed( r.step_ms.mean, 2 ),
                  fixed( r.iterations, 2 ),
                  fmt( r.density_error, 3 ) + ( r.blown_up ? " BLOWN UP" : "" ),
-                 fixed( z1.first, 3 ), fixed( z1.second, 3 ), rel( z1 ), fixed( z2.first, 3 ),
-                 fixed( z2.second, 3 ), rel( z2 ),
+                 fixed( z1.first, 3 ),
+                 fixed( z1.second, 3 ),
+                 rel( z1 ),
+                 fixed( z2.first, 3 ),
+                 fixed( z2.second, 3 ),
+                 rel( z2 ),
+                 fixed( 100 * get( "mean_rel_error_vs_martin_moyce" ).first, 1 ) + "%",
+                 fixed( 100 * get( "max_rel_error_vs_martin_moyce" ).first, 1 ) + "%",
                  fixed( 100 * get( "rms_rel_error_vs_martin_moyce" ).first, 1 ) + "%",
                  fixed( get( "run_wall_s" ).first, 1 ),
                  fixed( r.load_begin[0], 2 ) + "-" + fixed( r.load_end[0], 2 ) } );
@@ -368,7 +419,7 @@ int main( int argc, char* argv[] )
     MemoryTracker::install();
     try
     {
-        const Options opt( argc, argv, { "accuracy", "help", "kernels" } );
+        const Options opt( argc, argv, { "accuracy", "help", "kernels", "no-slip" } );
         if ( opt.has( "help" ) )
         {
             std::cout << usage;
@@ -410,6 +461,17 @@ int main( int argc, char* argv[] )
         o.strength = opt.get_double( "coefficient", o.strength );
         o.wall_ratio = opt.get_double( "wall-ratio", o.wall_ratio );
         o.viscosity = opt.get_double( "viscosity", o.viscosity );
+        o.no_slip = opt.has( "no-slip" );
+        o.a = opt.get_double( "column", o.a );
+        if ( !( o.a > 0 ) || !std::isfinite( o.a ) )
+            throw std::invalid_argument( "--column must be a positive width in metres" );
+        o.surface_tension = opt.get_double( "surface-tension", 0.0 );
+        o.contact_angle = opt.get_double( "contact-angle", o.contact_angle );
+        if ( o.surface_tension < 0 || !std::isfinite( o.surface_tension ) )
+            throw std::invalid_argument( "--surface-tension must be a positive tension" );
+        if ( o.surface_tension > 0 && o.model == Model::base )
+            throw std::invalid_argument(
+                "--surface-tension needs an interaction force: --model cosine or full" );
         const std::string out = opt.get( "out", "" );
         opt.get( "threads", "" );
         opt.check_all_used();
@@ -419,10 +481,14 @@ int main( int argc, char* argv[] )
         std::cout << "# dam break: a = " << o.a << " m, column a x 2a (2D) / a x a x 2a (3D), "
                   << "tank 4a x 3a / 4a x a x 3a, 3 wall layers, dt_max = 0.07 dx, cubic spline "
                   << "h = 2 dx, tolerance " << o.tolerance << ", viscosity " << o.viscosity
-                  << ( o.model != Model::base ? ", cosine strength " + fmt( o.strength ) +
-                                                    " (wall x" + fmt( o.wall_ratio ) + ")"
-                                              : "" )
-                  << "\n";
+                  << ( o.no_slip ? " (no-slip walls)" : " (free-slip walls)" );
+        if ( o.model != Model::base && o.surface_tension > 0 )
+            std::cout << ", surface tension " << o.surface_tension << ", walls' contact angle "
+                      << o.contact_angle << " deg (coefficients from the calibration)";
+        else if ( o.model != Model::base )
+            std::cout << ", cosine strength " << fmt( o.strength ) << " (wall x"
+                      << fmt( o.wall_ratio ) << ")";
+        std::cout << "\n";
         std::vector<CaseResult> results;
         if ( o.scalar == "float" )
             run_scalar<float>( o, results );
