@@ -124,6 +124,14 @@ struct GridGeometry
     {
         int c[Dim];
         coords( x, c );
+        for_each_row_of_cell( c, offsets, f );
+    }
+
+    //! The same for the cell of coordinates `c` (each in [reach, n-1-reach]).
+    template <class Offsets, class F>
+    KOKKOS_INLINE_FUNCTION void for_each_row_of_cell( const int c[Dim], const Offsets& offsets,
+                                                      F&& f ) const
+    {
         const int r = reach;
         if ( Dim == 2 )
         {
@@ -164,8 +172,13 @@ class CellBinning
           _offsets( "pfsph::CellBinning::offsets", g.cells + 2 )
     {}
 
+    using flag_view = Kokkos::View<unsigned char*, Kokkos::LayoutRight, memory_space>;
+
     const geometry_type& geometry() const { return _geometry; }
     const index_view& offsets() const { return _offsets; }
+    //! After mark_occupied_stencils: flag(c) = 0 where no binned point lies in the cells a query
+    //! from cell c walks; empty (extent 0) before, and again after every bin().
+    const flag_view& occupied_stencils() const { return _occupied; }
     const index_view& permutation() const { return _permutation; }
     int inside_count() const { return _inside; }
 
@@ -174,6 +187,7 @@ class CellBinning
     int bin( const execution_space& space, const PositionView& x, int n )
     {
         Kokkos::Profiling::pushRegion( "pfsph::CellBinning::bin" );
+        _occupied = flag_view(); // stale once the points move
         if ( static_cast<int>( _cell.extent( 0 ) ) < n )
         {
             _cell = index_view( "pfsph::CellBinning::cell", n );
@@ -223,6 +237,41 @@ class CellBinning
         _inside = inside;
         Kokkos::Profiling::popRegion();
         return inside;
+    }
+
+    //! Marks, for every cell a query can start from, whether its stencil holds a binned point
+    //! (occupied_stencils()), so that a query against a set that is mostly far away (a fluid
+    //! against static walls) skips the walk where it would find nothing. One pass over the cells,
+    //! (2 reach + 1)^(Dim-1) row ranges each: worth it for a set binned once and queried every
+    //! step; bin() drops the flags.
+    void mark_occupied_stencils( const execution_space& space )
+    {
+        const geometry_type g = _geometry;
+        _occupied = flag_view(
+            Kokkos::view_alloc( Kokkos::WithoutInitializing, "pfsph::CellBinning::occupied" ),
+            g.cells );
+        auto flags = _occupied;
+        auto offsets = _offsets;
+        Kokkos::parallel_for(
+            "pfsph::CellBinning::mark_occupied_stencils",
+            Kokkos::RangePolicy<execution_space>( space, 0, g.cells ),
+            KOKKOS_LAMBDA( const int k ) {
+                int c[Dim];
+                int rest = k;
+                bool query_cell = true;
+                for ( int d = 0; d < Dim; ++d )
+                {
+                    c[d] = rest % g.n[d];
+                    rest /= g.n[d];
+                    query_cell = query_cell && c[d] >= g.reach && c[d] <= g.n[d] - 1 - g.reach;
+                }
+                bool occupied = !query_cell; // cells no query starts from: never read
+                if ( query_cell )
+                    g.for_each_row_of_cell( c, offsets, [&]( const int begin, const int end ) {
+                        occupied = occupied || end > begin;
+                    } );
+                flags( k ) = occupied ? 1 : 0;
+            } );
     }
 
     //! Sorts `v(begin .. end-1)` ascending: insertion sort for the particles of a cell (nearly
@@ -276,6 +325,7 @@ class CellBinning
     index_view _cell;
     index_view _rank;
     index_view _permutation;
+    flag_view _occupied;
     int _inside = 0;
 };
 

@@ -168,16 +168,22 @@ void build_neighbour_rows_grow( const ExecutionSpace& space, NeighbourRows<Execu
 //! Builds the rows of `xq(0..nq-1)` against itself (`self_rows`) and against the binned points
 //! `xs` of a second set (`other_rows`, on the same grid with its own `other_offsets`) in one
 //! pass, growing either capacity until every neighbour fits. One kernel and one host
-//! synchronisation instead of two when nothing overflows.
-template <int Dim, class Scalar, class ExecutionSpace, class QueryView, class SourceView,
-          class Offsets>
+//! synchronisation instead of two when nothing overflows. `other_occupied`, when not empty,
+//! is the second set's CellBinning::occupied_stencils(): queries from cells whose stencil holds
+//! none of its points get empty rows without walking it (the same rows, faster).
+template <
+    int Dim, class Scalar, class ExecutionSpace, class QueryView, class SourceView, class Offsets,
+    class Flags =
+        Kokkos::View<unsigned char*, Kokkos::LayoutRight, typename ExecutionSpace::memory_space>>
 void build_neighbour_rows_pair( const ExecutionSpace& space,
                                 NeighbourRows<ExecutionSpace>& self_rows,
                                 NeighbourRows<ExecutionSpace>& other_rows, const QueryView& xq,
                                 int nq, const Offsets& self_offsets, const SourceView& xs,
                                 const Offsets& other_offsets, const GridGeometry<Dim, Scalar>& grid,
-                                Scalar small_radius, Scalar large_radius )
+                                Scalar small_radius, Scalar large_radius,
+                                const Flags& other_occupied = Flags() )
 {
+    const bool use_flags = other_occupied.extent( 0 ) > 0;
     for ( NeighbourRows<ExecutionSpace>* rows : { &self_rows, &other_rows } )
         if ( static_cast<int>( rows->near.extent( 0 ) ) < nq || rows->capacity <= 0 )
             rows->allocate( nq, rows->capacity > 0 ? rows->capacity : 16 );
@@ -193,8 +199,14 @@ void build_neighbour_rows_pair( const ExecutionSpace& space,
                 const auto xi = xq( i );
                 const int la = fill_neighbour_row( grid, i, xi, i, xq, self_offsets, a.table,
                                                    a.near, a.far, cap_a, r2_small, r2_large );
-                const int lb = fill_neighbour_row( grid, i, xi, -1, xs, other_offsets, b.table,
-                                                   b.near, b.far, cap_b, r2_small, r2_large );
+                int c[Dim];
+                grid.coords( xi, c );
+                int lb = 0;
+                if ( !use_flags || other_occupied( grid.linear( c ) ) )
+                    lb = fill_neighbour_row( grid, i, xi, -1, xs, other_offsets, b.table, b.near,
+                                             b.far, cap_b, r2_small, r2_large );
+                else
+                    b.near( i ) = b.far( i ) = 0;
                 most_a = la > most_a ? la : most_a;
                 most_b = lb > most_b ? lb : most_b;
                 most_near_a = a.near( i ) > most_near_a ? a.near( i ) : most_near_a;

@@ -522,6 +522,8 @@ class PcisphSolver
         }
         _solid_bins.bin( _space, unsorted.x, ns );
         solid_type::gather( _space, unsorted, _solid, _solid_bins.permutation(), ns );
+        if ( !moving ) // binned once: fluid far from every wall skips the walk over the solids
+            _solid_bins.mark_occupied_stencils( _space );
         compute_solid_volumes();
         if ( moving )
         {
@@ -1276,7 +1278,7 @@ class PcisphSolver
         _removed_total += removed;
         build_neighbour_rows_pair( _space, _fluid_rows, _solid_rows, _fluid.x, inside,
                                    _fluid_bins.offsets(), _solid.x, _solid_bins.offsets(), _grid,
-                                   _h, _H );
+                                   _h, _H, _solid_bins.occupied_stencils() );
         if ( caches_kernel_gradients() )
         {
             reserve_gradients( _fluid_grad, _fluid_rows, inside,
