@@ -100,6 +100,9 @@ long lattice_n( long fluid_target )
     return std::max( 4L, static_cast<long>( std::lround( n ) ) );
 }
 
+//! The domain spans the walls' three layers (as in tests/test_validation.cpp), so fluid pressed
+//! against a wall is never removed for touching its face; only fluid that leaks through a wall
+//! (or leaves over the open top, 4a) is.
 template <int Dim, class Scalar>
 Scene<Dim, Scalar> dam_scene( long fluid_target, double a )
 {
@@ -107,21 +110,23 @@ Scene<Dim, Scalar> dam_scene( long fluid_target, double a )
     Scene<Dim, Scalar> s;
     s.name = "dam_break";
     s.dx = a / double( n );
+    const int layers = 3;
     if ( Dim == 2 )
     {
         s.add_fluid_block( { 0, 0, 0 }, { n, 2 * n, 1 } );
-        s.add_container( { 4 * n, 3 * n, 1 }, 3 );
-        s.domain_hi[0] = Scalar( 4 * a );
-        s.domain_hi[1] = Scalar( 4 * a );
+        s.add_container( { 4 * n, 3 * n, 1 }, layers );
+        s.domain_hi[0] = Scalar( 4 * a + layers * s.dx );
     }
     else
     {
         s.add_fluid_block( { 0, 0, 0 }, { n, n, 2 * n } );
-        s.add_container( { 4 * n, n, 3 * n }, 3 );
-        s.domain_hi[0] = Scalar( 4 * a );
-        s.domain_hi[1] = Scalar( a );
-        s.domain_hi[Dim - 1] = Scalar( 4 * a );
+        s.add_container( { 4 * n, n, 3 * n }, layers );
+        s.domain_hi[0] = Scalar( 4 * a + layers * s.dx );
+        s.domain_hi[1] = Scalar( a + layers * s.dx );
     }
+    for ( int d = 0; d < Dim; ++d )
+        s.domain_lo[d] = Scalar( -layers * s.dx );
+    s.domain_hi[Dim - 1] = Scalar( 4 * a );
     return s;
 }
 
@@ -259,6 +264,8 @@ void accuracy_run( Solver& s, const DamOptions& o, CaseResult& r )
     r.extra.emplace_back( count ? worst : none, none );
     r.extra_names.push_back( "a_over_dx" );
     r.extra.emplace_back( o.a / r.dx, none );
+    r.extra_names.push_back( "removed" );
+    r.extra.emplace_back( double( s.removed_total() ), none );
     r.extra_names.push_back( "run_wall_s" );
     r.extra.emplace_back( total, std::nan( "" ) );
     r.extra_names.push_back( "T_end" );
@@ -325,9 +332,9 @@ void print_timing( const std::vector<CaseResult>& results, std::ostream& os )
 
 void print_accuracy( const std::vector<CaseResult>& results, std::ostream& os )
 {
-    Table t( { "dim",   "model",       "scalar",    "fluid",   "a/dx",   "steps",  "ms/step",
-               "iters", "density err", "Z(T=1)",    "MM",      "err",    "Z(T=2)", "MM",
-               "err",   "mean |err|",  "max |err|", "rms err", "wall s", "load 1m" } );
+    Table t( { "dim",   "model",       "scalar",    "fluid",   "a/dx",    "steps",  "ms/step",
+               "iters", "density err", "Z(T=1)",    "MM",      "err",     "Z(T=2)", "MM",
+               "err",   "mean |err|",  "max |err|", "rms err", "removed", "wall s", "load 1m" } );
     for ( const auto& r : results )
     {
         auto get = [&]( const std::string& name ) {
@@ -359,6 +366,7 @@ void print_accuracy( const std::vector<CaseResult>& results, std::ostream& os )
                  fixed( 100 * get( "mean_rel_error_vs_martin_moyce" ).first, 1 ) + "%",
                  fixed( 100 * get( "max_rel_error_vs_martin_moyce" ).first, 1 ) + "%",
                  fixed( 100 * get( "rms_rel_error_vs_martin_moyce" ).first, 1 ) + "%",
+                 fixed( get( "removed" ).first, 0 ),
                  fixed( get( "run_wall_s" ).first, 1 ),
                  fixed( r.load_begin[0], 2 ) + "-" + fixed( r.load_end[0], 2 ) } );
     }
@@ -467,6 +475,9 @@ int main( int argc, char* argv[] )
             throw std::invalid_argument( "--column must be a positive width in metres" );
         o.surface_tension = opt.get_double( "surface-tension", 0.0 );
         o.contact_angle = opt.get_double( "contact-angle", o.contact_angle );
+        if ( opt.has( "contact-angle" ) && !( o.surface_tension > 0 ) )
+            throw std::invalid_argument( "--contact-angle designs the walls' adhesion with "
+                                         "--surface-tension: give both (or --wall-ratio)" );
         if ( o.surface_tension < 0 || !std::isfinite( o.surface_tension ) )
             throw std::invalid_argument( "--surface-tension must be a positive tension" );
         if ( o.surface_tension > 0 && o.model == Model::base )
