@@ -463,7 +463,9 @@ TYPED_TEST( NeighbourTest, QueriesAgainstAnotherSet )
 }
 
 // The one-pass build of a set's rows against itself and against a second set: both match
-// brute force, at reach 1 and 2, also when both start far too small and have to grow.
+// brute force, at reach 1 and 2, also when both start far too small and have to grow; and with
+// a second set confined to a corner and its occupied-stencil flags, which let most queries skip
+// the walk over it (binning the set again drops the flags: they would be stale).
 TYPED_TEST( NeighbourTest, PairBuildMatchesBruteForce )
 {
     using Scalar = typename TypeParam::scalar_type;
@@ -473,82 +475,55 @@ TYPED_TEST( NeighbourTest, PairBuildMatchesBruteForce )
     const auto hi = pfsph_test::constant_vec<Dim, Scalar>( 1.0 );
     const Scalar h = Scalar( 0.07 ), R = Scalar( 0.11 );
     const auto queries = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, 900 );
-    const auto sources = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, 700 );
-    for ( const int reach : { 1, 2 } )
-        for ( const int capacity : { 0, 2 } )
-        {
-            const std::string what =
-                "reach " + std::to_string( reach ) + ", capacity " + std::to_string( capacity );
-            const auto bq = bin_points<Dim, Scalar>( queries, lo, hi, R, reach );
-            const auto bs = bin_points<Dim, Scalar>( sources, lo, hi, R, reach );
-            pfsph::NeighbourRows<exec> self_rows, other_rows;
-            if ( capacity > 0 )
-            {
-                self_rows.allocate( bq.inside, capacity );
-                other_rows.allocate( bq.inside, capacity );
-            }
-            pfsph::build_neighbour_rows_pair( exec(), self_rows, other_rows, bq.sorted, bq.inside,
-                                              bq.bins.offsets(), bs.sorted, bs.bins.offsets(),
-                                              bq.grid, h, R );
-            expect_same_rows( read_rows( self_rows, bq.inside ),
-                              brute_force<Dim, Scalar>( bq.sorted_host, bq.inside, bq.sorted_host,
-                                                        bq.inside, h, R, true ),
-                              "self, " + what );
-            expect_same_rows( read_rows( other_rows, bq.inside ),
-                              brute_force<Dim, Scalar>( bq.sorted_host, bq.inside, bs.sorted_host,
-                                                        bs.inside, h, R, false ),
-                              "other, " + what );
-        }
-}
-
-// A second set confined to a corner: with its occupied-stencil flags the pair build skips the
-// walk over it for queries far from it and still gives brute force's rows, at reach 1 and 2;
-// binning the set again drops the flags (they would be stale).
-TYPED_TEST( NeighbourTest, PairBuildWithOccupiedStencilsMatchesBruteForce )
-{
-    using Scalar = typename TypeParam::scalar_type;
-    constexpr int Dim = TypeParam::dim;
-    std::mt19937 rng( 7 );
-    const auto lo = pfsph_test::constant_vec<Dim, Scalar>( 0.0 );
-    const auto hi = pfsph_test::constant_vec<Dim, Scalar>( 1.0 );
-    const Scalar h = Scalar( 0.07 ), R = Scalar( 0.11 );
-    const auto queries = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, 900 );
-    const auto sources = pfsph_test::random_cloud<Dim, Scalar>(
+    const auto spread = pfsph_test::random_cloud<Dim, Scalar>( rng, lo, hi, 700 );
+    const auto corner = pfsph_test::random_cloud<Dim, Scalar>(
         rng, lo, pfsph_test::constant_vec<Dim, Scalar>( 0.3 ), 400 );
     for ( const int reach : { 1, 2 } )
-    {
-        const std::string what = "reach " + std::to_string( reach );
-        const auto bq = bin_points<Dim, Scalar>( queries, lo, hi, R, reach );
-        auto bs = bin_points<Dim, Scalar>( sources, lo, hi, R, reach );
-        EXPECT_EQ( bs.bins.occupied_stencils().extent( 0 ), 0u );
-        bs.bins.mark_occupied_stencils( exec() );
-        const auto flags = pfsph_test::host_copy( bs.bins.occupied_stencils() );
-        ASSERT_EQ( static_cast<int>( flags.extent( 0 ) ), bs.grid.cells );
-        int empty = 0, queried = 0;
-        for ( const auto& x : queries )
-        {
-            int c[Dim];
-            bq.grid.coords( x, c );
-            empty += flags( bq.grid.linear( c ) ) == 0 ? 1 : 0;
-            ++queried;
-        }
-        EXPECT_GT( empty, queried / 2 ) << what; // most queries skip the walk
-        pfsph::NeighbourRows<exec> self_rows, other_rows;
-        pfsph::build_neighbour_rows_pair( exec(), self_rows, other_rows, bq.sorted, bq.inside,
-                                          bq.bins.offsets(), bs.sorted, bs.bins.offsets(), bq.grid,
-                                          h, R, bs.bins.occupied_stencils() );
-        expect_same_rows( read_rows( other_rows, bq.inside ),
-                          brute_force<Dim, Scalar>( bq.sorted_host, bq.inside, bs.sorted_host,
-                                                    bs.inside, h, R, false ),
-                          "other, flags, " + what );
-        expect_same_rows( read_rows( self_rows, bq.inside ),
-                          brute_force<Dim, Scalar>( bq.sorted_host, bq.inside, bq.sorted_host,
-                                                    bq.inside, h, R, true ),
-                          "self, flags, " + what );
-        const auto x = pfsph_test::to_view<Dim, Scalar>( sources, "test::sources" );
-        bs.bins.bin( exec(), x, static_cast<int>( sources.size() ) );
-        EXPECT_EQ( bs.bins.occupied_stencils().extent( 0 ), 0u ) << what;
-    }
+        for ( const int capacity : { 0, 2 } )
+            for ( const bool flags : { false, true } )
+            {
+                const auto& sources = flags ? corner : spread;
+                const std::string what = "reach " + std::to_string( reach ) + ", capacity " +
+                                         std::to_string( capacity ) + ( flags ? ", flags" : "" );
+                const auto bq = bin_points<Dim, Scalar>( queries, lo, hi, R, reach );
+                auto bs = bin_points<Dim, Scalar>( sources, lo, hi, R, reach );
+                EXPECT_EQ( bs.bins.occupied_stencils().extent( 0 ), 0u );
+                if ( flags )
+                {
+                    bs.bins.mark_occupied_stencils( exec() );
+                    const auto marks = pfsph_test::host_copy( bs.bins.occupied_stencils() );
+                    ASSERT_EQ( static_cast<int>( marks.extent( 0 ) ), bs.grid.cells );
+                    int empty = 0;
+                    for ( const auto& x : queries )
+                    {
+                        int c[Dim];
+                        bq.grid.coords( x, c );
+                        empty += marks( bq.grid.linear( c ) ) == 0 ? 1 : 0;
+                    }
+                    EXPECT_GT( empty, static_cast<int>( queries.size() ) / 2 ) << what;
+                }
+                pfsph::NeighbourRows<exec> self_rows, other_rows;
+                if ( capacity > 0 )
+                {
+                    self_rows.allocate( bq.inside, capacity );
+                    other_rows.allocate( bq.inside, capacity );
+                }
+                pfsph::build_neighbour_rows_pair(
+                    exec(), self_rows, other_rows, bq.sorted, bq.inside, bq.bins.offsets(),
+                    bs.sorted, bs.bins.offsets(), bq.grid, h, R, bs.bins.occupied_stencils() );
+                expect_same_rows( read_rows( self_rows, bq.inside ),
+                                  brute_force<Dim, Scalar>( bq.sorted_host, bq.inside,
+                                                            bq.sorted_host, bq.inside, h, R, true ),
+                                  "self, " + what );
+                expect_same_rows( read_rows( other_rows, bq.inside ),
+                                  brute_force<Dim, Scalar>( bq.sorted_host, bq.inside,
+                                                            bs.sorted_host, bs.inside, h, R,
+                                                            false ),
+                                  "other, " + what );
+                const auto x = pfsph_test::to_view<Dim, Scalar>( sources, "test::sources" );
+                bs.bins.bin( exec(), x, static_cast<int>( sources.size() ) );
+                EXPECT_EQ( bs.bins.occupied_stencils().extent( 0 ), 0u ) << what;
+            }
 }
 
 // The solver's path: update_neighbours() drops particles outside the domain, sorts the rest

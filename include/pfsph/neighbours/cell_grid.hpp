@@ -153,6 +153,39 @@ struct GridGeometry
     }
 };
 
+namespace detail
+{
+//! flags(k) of CellBinning::mark_occupied_stencils: 1 where the stencil of cell k holds a point
+//! of the binned set, and for the cells no query starts from (never read). A functor at
+//! namespace scope: nvcc rejects kernels of types nested private in a class.
+template <int Dim, class Scalar, class Offsets, class Flags>
+struct StencilMarker
+{
+    GridGeometry<Dim, Scalar> grid;
+    Offsets offsets;
+    Flags flags;
+
+    KOKKOS_INLINE_FUNCTION void operator()( const int k ) const
+    {
+        int c[Dim];
+        int rest = k;
+        bool query_cell = true;
+        for ( int d = 0; d < Dim; ++d )
+        {
+            c[d] = rest % grid.n[d];
+            rest /= grid.n[d];
+            query_cell = query_cell && c[d] >= grid.reach && c[d] <= grid.n[d] - 1 - grid.reach;
+        }
+        bool occupied = !query_cell;
+        if ( query_cell )
+            grid.for_each_row_of_cell( c, offsets, [&]( const int begin, const int end ) {
+                occupied = occupied || end > begin;
+            } );
+        flags( k ) = occupied ? 1 : 0;
+    }
+};
+} // namespace detail
+
 //! Counting sort of a particle set by cell. After `bin`, `permutation(new) = old`,
 //! `offsets(c) .. offsets(c+1)` is the range of cell c in the new order, and particles past
 //! `inside_count()` lie outside the region (they are dropped by the caller).
@@ -246,32 +279,13 @@ class CellBinning
     //! step; bin() drops the flags.
     void mark_occupied_stencils( const execution_space& space )
     {
-        const geometry_type g = _geometry;
         _occupied = flag_view(
             Kokkos::view_alloc( Kokkos::WithoutInitializing, "pfsph::CellBinning::occupied" ),
-            g.cells );
-        auto flags = _occupied;
-        auto offsets = _offsets;
-        Kokkos::parallel_for(
-            "pfsph::CellBinning::mark_occupied_stencils",
-            Kokkos::RangePolicy<execution_space>( space, 0, g.cells ),
-            KOKKOS_LAMBDA( const int k ) {
-                int c[Dim];
-                int rest = k;
-                bool query_cell = true;
-                for ( int d = 0; d < Dim; ++d )
-                {
-                    c[d] = rest % g.n[d];
-                    rest /= g.n[d];
-                    query_cell = query_cell && c[d] >= g.reach && c[d] <= g.n[d] - 1 - g.reach;
-                }
-                bool occupied = !query_cell; // cells no query starts from: never read
-                if ( query_cell )
-                    g.for_each_row_of_cell( c, offsets, [&]( const int begin, const int end ) {
-                        occupied = occupied || end > begin;
-                    } );
-                flags( k ) = occupied ? 1 : 0;
-            } );
+            _geometry.cells );
+        Kokkos::parallel_for( "pfsph::CellBinning::mark_occupied_stencils",
+                              Kokkos::RangePolicy<execution_space>( space, 0, _geometry.cells ),
+                              detail::StencilMarker<Dim, Scalar, index_view, flag_view>{
+                                  _geometry, _offsets, _occupied } );
     }
 
     //! Sorts `v(begin .. end-1)` ascending: insertion sort for the particles of a cell (nearly
