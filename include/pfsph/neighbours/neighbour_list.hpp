@@ -84,18 +84,19 @@ struct NeighbourRows
 
 //! Fills row i of `table`/`near`/`far` (capacity `cap`) with the points of `xs` within
 //! `r2_large` of `xi` (squared radii), closer than `r2_small` at the front; skips `self`.
+//! `cell`: the grid coordinates of xi's cell (grid.coords), computed once for both sets.
 //! Returns the row's full length, which may exceed the capacity (then the row is incomplete).
 template <class Grid, class Vec, class SourceView, class Offsets, class Table, class Counts,
           class Scalar>
-KOKKOS_INLINE_FUNCTION int fill_neighbour_row( const Grid& grid, const int i, const Vec& xi,
-                                               const int self, const SourceView& xs,
+KOKKOS_INLINE_FUNCTION int fill_neighbour_row( const Grid& grid, const int* cell, const int i,
+                                               const Vec& xi, const int self, const SourceView& xs,
                                                const Offsets& offsets, const Table& table,
                                                const Counts& near, const Counts& far, const int cap,
                                                const Scalar r2_small, const Scalar r2_large )
 {
     int n_near = 0;
     int n_far = 0;
-    grid.for_each_row( xi, offsets, [&]( const int begin, const int end ) {
+    grid.for_each_row_of_cell( cell, offsets, [&]( const int begin, const int end ) {
         for ( int j = begin; j < end; ++j )
         {
             if ( j == self )
@@ -137,7 +138,10 @@ int build_neighbour_rows( const ExecutionSpace& space, NeighbourRows<ExecutionSp
     Kokkos::parallel_reduce(
         "pfsph::build_neighbour_rows", row_policy<ExecutionSpace>( space, 0, nq ),
         KOKKOS_LAMBDA( const int i, int& most, int& most_near ) PFSPH_INLINE_CALLS {
-            const int length = fill_neighbour_row( grid, i, xq( i ), same_set ? i : -1, xs, offsets,
+            const auto xi = xq( i );
+            int c[Dim];
+            grid.coords( xi, c );
+            const int length = fill_neighbour_row( grid, c, i, xi, same_set ? i : -1, xs, offsets,
                                                    table, near, far, cap, r2_small, r2_large );
             most = length > most ? length : most;
             most_near = near( i ) > most_near ? near( i ) : most_near;
@@ -197,13 +201,13 @@ void build_neighbour_rows_pair( const ExecutionSpace& space,
         KOKKOS_LAMBDA( const int i, int& most_a, int& most_b, int& most_near_a, int& most_near_b )
             PFSPH_INLINE_CALLS {
                 const auto xi = xq( i );
-                const int la = fill_neighbour_row( grid, i, xi, i, xq, self_offsets, a.table,
-                                                   a.near, a.far, cap_a, r2_small, r2_large );
                 int c[Dim];
                 grid.coords( xi, c );
+                const int la = fill_neighbour_row( grid, c, i, xi, i, xq, self_offsets, a.table,
+                                                   a.near, a.far, cap_a, r2_small, r2_large );
                 int lb = 0;
                 if ( !use_flags || other_occupied( grid.linear( c ) ) )
-                    lb = fill_neighbour_row( grid, i, xi, -1, xs, other_offsets, b.table, b.near,
+                    lb = fill_neighbour_row( grid, c, i, xi, -1, xs, other_offsets, b.table, b.near,
                                              b.far, cap_b, r2_small, r2_large );
                 else
                     b.near( i ) = b.far( i ) = 0;
