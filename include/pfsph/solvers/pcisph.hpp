@@ -408,7 +408,6 @@ class PcisphSolver
         _contact_flag = _body_of_phase = index_view();
         _body_load = load_view();
         _body_sums = decltype( _body_sums )();
-        _body_centres = decltype( _body_centres )();
         if ( !_bodies.empty() )
         {
             _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
@@ -437,9 +436,7 @@ class PcisphSolver
             _body_load = load_view( "pfsph::PcisphSolver::body_load", ns );
             const int nb = static_cast<int>( _bodies.size() );
             _body_sums = decltype( _body_sums )( "pfsph::PcisphSolver::body_sums", nb );
-            _body_centres = decltype( _body_centres )( "pfsph::PcisphSolver::body_centres", nb );
             _body_sums_host = Kokkos::create_mirror_view( _body_sums );
-            _body_centres_host = Kokkos::create_mirror_view( _body_centres );
             _body_of_phase = index_view( "pfsph::PcisphSolver::body_of_phase", np );
             auto body_of = Kokkos::create_mirror_view( _body_of_phase );
             for ( int a = 0; a < np; ++a )
@@ -1041,11 +1038,8 @@ class PcisphSolver
             } );
         // Every body's fluid and contact force and torque in one pass over the solid particles
         // (atomic adds into 12 doubles per body).
-        for ( std::size_t k = 0; k < _bodies.size(); ++k )
-            _body_centres_host( k ) = _bodies[k].template pose<Dim, Scalar>().centre;
-        Kokkos::deep_copy( _body_centres, _body_centres_host );
         Kokkos::deep_copy( _space, _body_sums, 0.0 );
-        const auto centres = _body_centres;
+        const auto poses = _poses; // the bodies' poses of this step (move_solids)
         const auto sums = _body_sums;
         const auto body_of = _body_of_phase;
         const auto load = _body_load;
@@ -1056,7 +1050,7 @@ class PcisphSolver
                 if ( k < 0 )
                     return;
                 const vec_type xb = xs( b );
-                const vec_type arm = xb - centres( k );
+                const vec_type arm = xb - poses( phase_s( b ) ).centre;
                 double fluid[6] = { 0, 0, 0, 0, 0, 0 }, contact[6] = { 0, 0, 0, 0, 0, 0 };
                 Vec<Dim, double> fl;
                 for ( int d = 0; d < Dim; ++d )
@@ -2168,12 +2162,10 @@ class PcisphSolver
     vector_view _contact_normal;
     index_view _contact_flag;
     load_view _body_load; //!< per solid: the fluid's force on it (bodies only)
-    //! Per body: its fluid force and torque, contact force and torque (12 doubles), its centre;
-    //! per phase: the body it is, or -1 (bodies only)
+    //! Per body: its fluid force and torque, contact force and torque (12 doubles); per phase:
+    //! the body it is, or -1 (bodies only)
     Kokkos::View<double* [12], Kokkos::LayoutRight, memory_space> _body_sums;
-    Kokkos::View<vec_type*, Kokkos::LayoutRight, memory_space> _body_centres;
-    typename decltype( _body_sums )::HostMirror _body_sums_host; //!< allocated with the views,
-    typename decltype( _body_centres )::HostMirror _body_centres_host; //!< not in the step
+    typename decltype( _body_sums )::HostMirror _body_sums_host; //!< allocated with the view
     index_view _body_of_phase;
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
