@@ -507,7 +507,9 @@ TYPED_TEST( HardCaseTest, ExtrapolatedWallPressureCompressedStartRelaxes )
 // (its atomics alone would order by thread timing), the fluid loops' dynamic chunks write only
 // their own particles, and floating-point sums split statically. A jittered block falls on a
 // floor with gravity, viscosity and interaction forces, so the pressure iterations vary from
-// step to step. (The extrapolated wall pressure sums with atomics: not covered.)
+// step to step; once with Akinci's walls, once with the extrapolated wall pressure and wall
+// velocity (sums over the fluid that each solid particle gathers; until session 18 they were
+// scattered with atomic adds, and such runs differed).
 TYPED_TEST( HardCaseTest, RepeatedRunIsBitIdentical )
 {
     using Scalar = typename TypeParam::scalar_type;
@@ -538,9 +540,16 @@ TYPED_TEST( HardCaseTest, RepeatedRunIsBitIdentical )
         std::vector<vec_type> x, v;
         std::vector<int> iterations;
     };
-    auto run = [&]() {
+    auto run = [&]( const bool extrapolated ) {
+        auto cfg = config;
+        if ( extrapolated )
+        {
+            cfg.boundary_pressure = pfsph::BoundaryPressure::extrapolated;
+            cfg.wall_velocity = pfsph::WallVelocity::extrapolated;
+            cfg.boundary_viscosity = Scalar( 1e-5 );
+        }
         pfsph::PcisphSolver<Dim, Scalar, exec, pfsph::CubicSpline, pfsph::CosineForce> solver(
-            config, water_and_wall(), c );
+            cfg, water_and_wall(), c );
         solver.set_particles( x, v, phase, xs, solid_phase );
         Run out;
         for ( int s = 0; s < 30; ++s )
@@ -558,20 +567,24 @@ TYPED_TEST( HardCaseTest, RepeatedRunIsBitIdentical )
         }
         return out;
     };
-    const Run a = run(), b = run();
-    EXPECT_EQ( a.iterations, b.iterations );
-    ASSERT_EQ( a.x.size(), x.size() );
-    ASSERT_EQ( b.x.size(), x.size() );
-    int differ = 0, moved = 0;
-    for ( std::size_t i = 0; i < a.x.size(); ++i )
+    for ( const bool extrapolated : { false, true } )
     {
-        for ( int d = 0; d < Dim; ++d )
-            differ += a.x[i][d] == b.x[i][d] && a.v[i][d] == b.v[i][d] ? 0 : 1;
-        moved += a.v[i][Dim - 1] < Scalar( 0 ) ? 1 : 0;
+        const Run a = run( extrapolated ), b = run( extrapolated );
+        EXPECT_EQ( a.iterations, b.iterations );
+        ASSERT_EQ( a.x.size(), x.size() );
+        ASSERT_EQ( b.x.size(), x.size() );
+        int differ = 0, moved = 0;
+        for ( std::size_t i = 0; i < a.x.size(); ++i )
+        {
+            for ( int d = 0; d < Dim; ++d )
+                differ += a.x[i][d] == b.x[i][d] && a.v[i][d] == b.v[i][d] ? 0 : 1;
+            moved += a.v[i][Dim - 1] < Scalar( 0 ) ? 1 : 0;
+        }
+        EXPECT_EQ( differ, 0 ) << "coordinates that differ between the two runs, with "
+                               << Kokkos::DefaultExecutionSpace().concurrency() << " threads"
+                               << ( extrapolated ? ", extrapolated walls" : "" );
+        EXPECT_GT( moved, 0 ); // the runs did something
     }
-    EXPECT_EQ( differ, 0 ) << "coordinates that differ between the two runs, with "
-                           << Kokkos::DefaultExecutionSpace().concurrency() << " threads";
-    EXPECT_GT( moved, 0 ); // the runs did something
 }
 
 // ---------------------------------------------------------------------------------------------

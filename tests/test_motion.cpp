@@ -1309,6 +1309,75 @@ TYPED_TEST( MotionTest, TallBoxCapsizesWideBoxRightsItself )
     }
 }
 
+//! Two runs of the same floating-body scenes are bit-identical: each body particle gathers the
+//! fluid's load in the fluid's cell order and a reduction sums them over the body (until
+//! session 18 atomic adds, in thread order, made the runs differ: tall box 86.8 / 87.9 degrees
+//! after 2 s). A tilted tall box capsizing in water (fluid loads) and a heavy one standing on
+//! the floor in water (contact loads and friction as well). Needs more than one thread to be
+//! able to fail (the tests run with OMP_NUM_THREADS=2). 2D double.
+TYPED_TEST( MotionTest, FluidCoupledRunIsBitIdentical )
+{
+    using S = typename TypeParam::scalar_type;
+    if constexpr ( TypeParam::dim != 2 || !std::is_same<S, double>::value )
+        GTEST_SKIP() << "2D double";
+    else
+    {
+        struct Record
+        {
+            std::vector<double> body;
+            std::vector<pfsph::Vec<2, S>> x;
+            double contact = 0; //!< the largest vertical contact force, N
+        };
+        const auto run = []( const double density, const double cy, const double tilt,
+                             const double mu ) {
+            FloatingTank<S> tank( density, 10, 20, 30, cy, tilt );
+            tank.config.floating_bodies[0].friction = mu;
+            pfsph::PcisphSolver<2, S, exec> solver( tank.config, phases );
+            solver.set_particles( tank.fluid_x, tank.fluid_v, tank.fluid_phase, tank.solid_x,
+                                  tank.solid_phase );
+            const auto& state = solver.floating_bodies()[0];
+            Record out;
+            while ( solver.time() < 0.25 )
+            {
+                EXPECT_EQ( solver.step().status, pfsph::StepReport::Status::ok );
+                out.contact = std::max( out.contact, std::fabs( state.contact_force[1] ) );
+                for ( int d = 0; d < 3; ++d )
+                    for ( const double value :
+                          { state.centre[d], state.velocity[d], state.angular_velocity[d],
+                            state.force[d], state.contact_force[d] } )
+                        out.body.push_back( value );
+            }
+            const auto x = pfsph_test::host_copy( solver.fluid().x );
+            for ( int i = 0; i < solver.fluid().count; ++i )
+                out.x.push_back( x( i ) );
+            return out;
+        };
+        std::printf( "[ floating ] %d threads\n", exec().concurrency() );
+        for ( const bool sinking : { false, true } )
+        {
+            const double density = sinking ? 2000 : 500, cy = sinking ? 10.0 : 30;
+            const double tilt = sinking ? 0.0 : 10 * M_PI / 180, mu = sinking ? 0.5 : 0.0;
+            const Record a = run( density, cy, tilt, mu ), b = run( density, cy, tilt, mu );
+            ASSERT_EQ( a.body.size(), b.body.size() );
+            ASSERT_EQ( a.x.size(), b.x.size() );
+            std::size_t body_differs = 0, fluid_differs = 0;
+            for ( std::size_t q = 0; q < a.body.size(); ++q )
+                body_differs += a.body[q] != b.body[q] ? 1 : 0;
+            for ( std::size_t i = 0; i < a.x.size(); ++i )
+                fluid_differs += a.x[i][0] != b.x[i][0] || a.x[i][1] != b.x[i][1] ? 1 : 0;
+            std::printf( "[ floating ] %s: %zu steps, body values differing %zu of %zu, fluid "
+                         "positions %zu of %zu, largest contact force %.3g N\n",
+                         sinking ? "heavy box on the floor" : "tall box capsizing",
+                         a.body.size() / 15, body_differs, a.body.size(), fluid_differs, a.x.size(),
+                         a.contact );
+            EXPECT_EQ( body_differs, 0u );
+            EXPECT_EQ( fluid_differs, 0u );
+            if ( sinking )
+                EXPECT_GT( a.contact, 0.0 ); // it reached the floor
+        }
+    }
+}
+
 //! Contact: a square box dropped into the empty tank rests on the floor, one lattice spacing
 //! above its top layer (to 0.05 dx; the spring-damper lets a resting body sink by about
 //! g dt^2 N / N_contact), upright. One of twice the water's density sinks in water and lands

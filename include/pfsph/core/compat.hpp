@@ -91,6 +91,14 @@ KOKKOS_INLINE_FUNCTION void atomic_max( T* where, T value )
     Kokkos::atomic_fetch_max( where, value );
 }
 
+//! The qualifier of a custom reduction's join() parameters: `volatile` before Kokkos 3.7 (whose
+//! joins go through volatile pointers), none from 3.7 on (4.x deprecates volatile joins).
+#if KOKKOS_VERSION < 30700
+#define PFSPH_JOIN_VOLATILE volatile
+#else
+#define PFSPH_JOIN_VOLATILE
+#endif
+
 //! RAII profiling region (Kokkos::Profiling::ScopedRegion exists only from 3.7).
 class ScopedRegion
 {

@@ -33,6 +33,44 @@
 namespace pfsph
 {
 
+namespace detail
+{
+//! parallel_reduce functor over indices b: `per(b, v)` fills the Width values v of index b and
+//! returns its group (a floating body), sums[Width (k - first) + q] += v[q] for the groups
+//! first .. first + value_count / Width - 1; other groups and negative ones add nothing. A
+//! reduction, not atomic adds: its order is fixed (static partition on host threads, a fixed
+//! tree on GPUs), so the sums are the same in every run.
+template <int Width, class PerIndex>
+struct GroupedSums
+{
+    using value_type = double[];
+    int value_count; //!< Width times the number of groups summed
+    int first;       //!< the first group summed
+    PerIndex per;
+
+    KOKKOS_INLINE_FUNCTION void operator()( const int b, value_type sums ) const
+    {
+        double v[Width];
+        const int k = per( b, v ) - first;
+        if ( k < 0 || Width * k >= value_count )
+            return;
+        for ( int q = 0; q < Width; ++q )
+            sums[Width * k + q] += v[q];
+    }
+    KOKKOS_INLINE_FUNCTION void init( value_type sums ) const
+    {
+        for ( int q = 0; q < value_count; ++q )
+            sums[q] = 0.0;
+    }
+    KOKKOS_INLINE_FUNCTION void join( PFSPH_JOIN_VOLATILE value_type dst,
+                                      const PFSPH_JOIN_VOLATILE value_type src ) const
+    {
+        for ( int q = 0; q < value_count; ++q )
+            dst[q] += src[q];
+    }
+};
+} // namespace detail
+
 //! Accumulated wall time of each stage (seconds), filled when timing is enabled.
 struct StageTimes
 {
@@ -140,6 +178,27 @@ class PcisphSolver
         //! WallVelocity::extrapolated, the fluid's mirrored about it.
         bool solid_velocities = false;
         vector_view solid_velocity;
+        //! The fluid's cell grid and bins (sorted at the step's start): for_fluid_around().
+        GridGeometry<Dim, Scalar> grid;
+        index_view fluid_offsets;
+
+        //! f(i, d, r2) for every fluid particle i with r2 = |d|^2 < r2_limit, d = x_i - xq, in
+        //! the fluid's cell order (the same in every run): a solid particle's sum over the
+        //! fluid around it, the pairs of the rows (the same squared distances, x_i - x_b).
+        template <class F>
+        KOKKOS_INLINE_FUNCTION void for_fluid_around( const vec_type& xq, const Scalar r2_limit,
+                                                      F&& f ) const
+        {
+            grid.for_each_row( xq, fluid_offsets, [&]( const int begin, const int end ) {
+                for ( int i = begin; i < end; ++i )
+                {
+                    const vec_type d = x( i ) - xq;
+                    const Scalar r2 = squared_norm( d );
+                    if ( r2 < r2_limit )
+                        f( i, d, r2 );
+                }
+            } );
+        }
 
         //! Total acceleration of fluid particle i in the current iteration.
         KOKKOS_INLINE_FUNCTION vec_type acceleration( const int i ) const
@@ -172,7 +231,13 @@ class PcisphSolver
                                                             const vec_type& xi,
                                                             const Scalar pi_ ) const
         {
-            const vec_type g = start_gradient( solid_grad, xb, i, k, b, xi );
+            return wall_pressure_term( start_gradient( solid_grad, xb, i, k, b, xi ), b, pi_ );
+        }
+
+        //! The same from the pair's gradient g = grad W_ib.
+        KOKKOS_INLINE_FUNCTION vec_type wall_pressure_term( const vec_type& g, const int b,
+                                                            const Scalar pi_ ) const
+        {
             return extrapolate ? g * ( vb( b ) * ( pi_ + solid_pressure( b ) ) ) : g * vb( b );
         }
 
@@ -407,7 +472,7 @@ class PcisphSolver
         _contact_normal = vector_view();
         _contact_flag = _body_of_phase = index_view();
         _body_load = load_view();
-        _body_sums = decltype( _body_sums )();
+        _body_sums.clear();
         if ( !_bodies.empty() )
         {
             _body_particle_mass = scalar_view( "pfsph::PcisphSolver::body_particle_mass", np );
@@ -435,8 +500,7 @@ class PcisphSolver
             _contact_flag = index_view( "pfsph::PcisphSolver::contact_flag", ns );
             _body_load = load_view( "pfsph::PcisphSolver::body_load", ns );
             const int nb = static_cast<int>( _bodies.size() );
-            _body_sums = decltype( _body_sums )( "pfsph::PcisphSolver::body_sums", nb );
-            _body_sums_host = Kokkos::create_mirror_view( _body_sums );
+            _body_sums.assign( 12 * std::size_t( nb ), 0.0 );
             _body_of_phase = index_view( "pfsph::PcisphSolver::body_of_phase", np );
             auto body_of = Kokkos::create_mirror_view( _body_of_phase );
             for ( int a = 0; a < np; ++a )
@@ -531,10 +595,7 @@ class PcisphSolver
             _poses_host = Kokkos::create_mirror_view( _poses );
         }
         if ( extrapolates_wall_velocity() )
-        {
             _wall_velocity = vector_view( "pfsph::PcisphSolver::wall_velocity", ns );
-            _wall_weight = scalar_view( "pfsph::PcisphSolver::wall_weight", ns );
-        }
 
         _time = 0;
         _max_speed = 0;
@@ -777,10 +838,13 @@ class PcisphSolver
     //! the pressure, viscous wall and pair accelerations that the body's particles give the fluid
     //! (times the fluid particles' masses), summed with their torques about the body's centre.
     //! The pair forces are taken at the start positions and without the anisotropic filter.
-    //! One pass over the fluid's solid rows scatters each body particle's load (in double);
-    //! measure_contact_loads then sums every body's loads in one pass over the solid particles,
-    //! so the fluid is walked once whatever the number of bodies (once per body until session
-    //! 17: 0.04 ms per body per step at 12k fluid in 2D).
+    //! Each body particle gathers its load (in double) from the fluid around it, walked in the
+    //! cell-sorted order of the fluid's bins, so the sum's order, and the load, are the same in
+    //! every run (the scatter from the fluid's solid rows used until session 18 added doubles
+    //! atomically in thread order: runs with floating bodies were not bit-reproducible). The
+    //! pairs are those of the rows (the same squared distances against h^2 and (k h)^2); the
+    //! gradient is evaluated, not read from the rows' cache, which holds the same value.
+    //! measure_contact_loads then sums every body's loads over its particles.
     void measure_body_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_body_loads" );
@@ -791,48 +855,47 @@ class PcisphSolver
         const bool local_gamma = _config.local_gradient_normalisation;
         const auto particle_mass = _body_particle_mass; // per phase; 0: not a floating body
         const auto load = _body_load;
-        Kokkos::deep_copy( _space, load, 0.0 );
+        const Scalar r2_small = c.h * c.h;
+        const Scalar r2_large = c.H * c.H;
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::measure_body_loads", fluid_range(),
-            KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
-                const vec_type xi = c.x( i );
-                const vec_type vi = c.v( i );
-                const int pi = c.phase( i );
-                const Scalar rho0 = c.rest_density( pi );
-                const Scalar ti = c.density( i );
-                const Scalar pi_ = c.p( i ) / ( ti * ti );
-                const Scalar inv_gi = local_gamma ? c.inv_gamma_i( i ) : inv_gamma;
-                const Scalar scale = c.wall_pressure_scale( pi_, inv_gi, rho0 );
-                const Scalar mass = rho0 * c.v0;
-                // The body particle's share: -m_i a_ib.
-                const auto add = [&]( const int b, const vec_type& a ) {
-                    for ( int d = 0; d < Dim; ++d )
-                        pfsph::atomic_add( &load( b, d ), -double( mass ) * double( a[d] ) );
-                };
-                c.solid_rows.for_near_slots( i, [&]( const int kk, const int b ) {
-                    if ( !( particle_mass( c.phase_b( b ) ) > Scalar( 0 ) ) )
-                        return;
-                    vec_type a = c.wall_pressure_term( i, kk, b, xi, pi_ ) * scale;
-                    if ( visc_b > Scalar( 0 ) )
-                    {
-                        const vec_type d = xi - c.xb( b );
-                        a += c.viscous_wall_term(
-                            c.start_gradient( c.solid_grad, c.xb, i, kk, b, xi ), d, norm( d ), vi,
-                            b, visc_b, eps );
-                    }
-                    add( b, a );
-                } );
-                if ( Force::enabled )
-                    c.solid_rows.for_all( i, [&]( const int b ) {
-                        const int phase = c.phase_b( b );
-                        if ( !( particle_mass( phase ) > Scalar( 0 ) ) )
-                            return;
-                        const vec_type d = xi - c.xb( b );
-                        const Scalar r = norm( d );
-                        if ( r > Scalar( 0 ) )
-                            add( b, c.pair_acceleration(
-                                        d, r, c.solid_coupling( pi, phase ) * c.vb( b ) ) );
-                    } );
+            "pfsph::PcisphSolver::measure_body_loads",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+            KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
+                double sum[Dim];
+                for ( int d = 0; d < Dim; ++d )
+                    sum[d] = 0.0;
+                const int phase = c.phase_b( b );
+                if ( particle_mass( phase ) > Scalar( 0 ) )
+                    c.for_fluid_around(
+                        c.xb( b ), r2_large,
+                        [&]( const int i, const vec_type& d, const Scalar r2 ) {
+                            const int pi = c.phase( i );
+                            const Scalar rho0 = c.rest_density( pi );
+                            const Scalar r = norm( d );
+                            // The body particle's share: -m_i a_ib (each term in double).
+                            const double mass = double( rho0 * c.v0 );
+                            const auto add = [&]( const vec_type& a ) {
+                                for ( int q = 0; q < Dim; ++q )
+                                    sum[q] -= mass * double( a[q] );
+                            };
+                            if ( r2 < r2_small )
+                            {
+                                const Scalar ti = c.density( i );
+                                const Scalar pi_ = c.p( i ) / ( ti * ti );
+                                const Scalar inv_gi = local_gamma ? c.inv_gamma_i( i ) : inv_gamma;
+                                const vec_type g = c.w.gradient( d, r );
+                                vec_type a = c.wall_pressure_term( g, b, pi_ ) *
+                                             c.wall_pressure_scale( pi_, inv_gi, rho0 );
+                                if ( visc_b > Scalar( 0 ) )
+                                    a += c.viscous_wall_term( g, d, r, c.v( i ), b, visc_b, eps );
+                                add( a );
+                            }
+                            if ( Force::enabled && r > Scalar( 0 ) )
+                                add( c.pair_acceleration(
+                                    d, r, c.solid_coupling( pi, phase ) * c.vb( b ) ) );
+                        } );
+                for ( int d = 0; d < Dim; ++d )
+                    load( b, d ) = sum[d];
             } );
         for ( FloatingBodyState& body : _bodies )
             body.load_dt = double( dt );
@@ -865,8 +928,8 @@ class PcisphSolver
     //! coverage is penalised on its own, so the floor and side wall of a concave corner do not
     //! add up to a push out of it (with one sum a frictionless box at rest in the corner left
     //! it at 0.22 m/s); a flat wall or face is one surface, as before. Passes: the normals of
-    //! the touched solids, the penalties of all body particles, then one pass over the solid
-    //! particles that sums every body's contact and fluid loads (measure_body_loads' scatter).
+    //! the touched solids, the penalties of all body particles, then a reduction over the solid
+    //! particles that sums every body's contact and fluid loads (measure_body_loads' gathers).
     void measure_contact_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_contact_loads" );
@@ -1036,70 +1099,79 @@ class PcisphSolver
                     stick( b, g ) = xi;
                 }
             } );
-        // Every body's fluid and contact force and torque in one pass over the solid particles
-        // (atomic adds into 12 doubles per body).
-        Kokkos::deep_copy( _space, _body_sums, 0.0 );
+        // Every body's fluid and contact force and torque (12 doubles) summed over its
+        // particles by a reduction (its order is fixed: the same sums in every run).
         const auto poses = _poses; // the bodies' poses of this step (move_solids)
-        const auto sums = _body_sums;
         const auto body_of = _body_of_phase;
         const auto load = _body_load;
-        Kokkos::parallel_for(
-            "pfsph::PcisphSolver::sum_body_loads", range,
-            KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
-                const int k = body_of( phase_s( b ) );
-                if ( k < 0 )
-                    return;
-                const vec_type xb = xs( b );
-                const vec_type arm = xb - poses( phase_s( b ) ).centre;
-                double fluid[6] = { 0, 0, 0, 0, 0, 0 }, contact[6] = { 0, 0, 0, 0, 0, 0 };
-                Vec<Dim, double> fl;
-                for ( int d = 0; d < Dim; ++d )
-                    fl[d] = load( b, d );
-                add_load( fl, arm, fluid[0], fluid[1], fluid[2], fluid[3], fluid[4], fluid[5] );
-                if ( flag( b ) != 0 )
+        const auto per_particle = KOKKOS_LAMBDA( const int b, double* v ) PFSPH_INLINE_CALLS
+        {
+            const int k = body_of( phase_s( b ) );
+            if ( k < 0 )
+                return k;
+            const vec_type xb = xs( b );
+            const vec_type arm = xb - poses( phase_s( b ) ).centre;
+            double* fluid = v;
+            double* contact = v + 6;
+            for ( int q = 0; q < 12; ++q )
+                v[q] = 0.0;
+            Vec<Dim, double> fl;
+            for ( int d = 0; d < Dim; ++d )
+                fl[d] = load( b, d );
+            add_load( fl, arm, fluid[0], fluid[1], fluid[2], fluid[3], fluid[4], fluid[5] );
+            if ( flag( b ) != 0 )
+            {
+                vec_type lead_b[Dim];
+                vec_type f = vec_type::zero();
+                const int surfaces_b = flag( b ) - 1;
+                for ( int g = 0; g < Dim; ++g )
                 {
-                    vec_type lead_b[Dim];
-                    vec_type f = vec_type::zero();
-                    const int surfaces_b = flag( b ) - 1;
-                    for ( int g = 0; g < Dim; ++g )
-                    {
-                        lead_b[g] = leader( b, g );
-                        f += shear( b, g );
-                    }
-                    for_touching(
-                        grid, offsets, xs, phase_s, h, b,
-                        [&]( const int s, const vec_type& d, const Scalar r ) {
-                            const Scalar kb =
-                                kappa( b, contact_surface_of( normal( s ), lead_b, surfaces_b ) );
-                            // s's side (0 for walls and untouched particles): the surface that
-                            // b lies on in s's view
-                            vec_type lead_s[Dim];
-                            for ( int g = 0; g < Dim; ++g )
-                                lead_s[g] = leader( s, g );
-                            const int surfaces_s =
-                                particle_mass( phase_s( s ) ) > Scalar( 0 ) ? flag( s ) - 1 : 0;
-                            const int gs = surfaces_s > 0 ? contact_surface_of( normal( b ), lead_s,
-                                                                                surfaces_s )
-                                                          : 0;
-                            const Scalar ks = kappa( s, gs );
-                            if ( kb > Scalar( 0 ) || ks > Scalar( 0 ) )
-                                f -= w.gradient( d, r ) * ( ( kb + ks ) * v0 );
-                            if ( ks > Scalar( 0 ) )
-                                f -= shear( s, gs ) * ( w.value( r ) / weight( s, gs ) );
-                        } );
-                    add_load( f, arm, contact[0], contact[1], contact[2], contact[3], contact[4],
-                              contact[5] );
+                    lead_b[g] = leader( b, g );
+                    f += shear( b, g );
                 }
-                for ( int q = 0; q < 6; ++q )
-                {
-                    if ( fluid[q] != 0.0 )
-                        pfsph::atomic_add( &sums( k, q ), fluid[q] );
-                    if ( contact[q] != 0.0 )
-                        pfsph::atomic_add( &sums( k, 6 + q ), contact[q] );
-                }
-            } );
-        const auto& sums_host = _body_sums_host;
-        Kokkos::deep_copy( sums_host, _body_sums );
+                for_touching(
+                    grid, offsets, xs, phase_s, h, b,
+                    [&]( const int s, const vec_type& d, const Scalar r ) {
+                        const Scalar kb =
+                            kappa( b, contact_surface_of( normal( s ), lead_b, surfaces_b ) );
+                        // s's side (0 for walls and untouched particles): the surface that
+                        // b lies on in s's view
+                        vec_type lead_s[Dim];
+                        for ( int g = 0; g < Dim; ++g )
+                            lead_s[g] = leader( s, g );
+                        const int surfaces_s =
+                            particle_mass( phase_s( s ) ) > Scalar( 0 ) ? flag( s ) - 1 : 0;
+                        const int gs = surfaces_s > 0
+                                           ? contact_surface_of( normal( b ), lead_s, surfaces_s )
+                                           : 0;
+                        const Scalar ks = kappa( s, gs );
+                        if ( kb > Scalar( 0 ) || ks > Scalar( 0 ) )
+                            f -= w.gradient( d, r ) * ( ( kb + ks ) * v0 );
+                        if ( ks > Scalar( 0 ) )
+                            f -= shear( s, gs ) * ( w.value( r ) / weight( s, gs ) );
+                    } );
+                add_load( f, arm, contact[0], contact[1], contact[2], contact[3], contact[4],
+                          contact[5] );
+            }
+            return k;
+        };
+        // On GPUs a launch sums a few bodies (each thread's value lives in shared memory).
+        const int nb = static_cast<int>( _bodies.size() );
+        const bool on_host =
+            Kokkos::SpaceAccessibility<Kokkos::HostSpace, memory_space>::accessible;
+        const int group = on_host ? nb : 4;
+        using sums_type = detail::GroupedSums<12, decltype( per_particle )>;
+        for ( int first = 0; first < nb; first += group )
+        {
+            const int count = pfsph::min( group, nb - first );
+            Kokkos::View<double*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>>
+                result( _body_sums.data() + 12 * first, 12 * count );
+            Kokkos::parallel_reduce( "pfsph::PcisphSolver::sum_body_loads", range,
+                                     sums_type{ 12 * count, first, per_particle }, result );
+        }
+        const auto sums_host = [&]( const std::size_t k, const int q ) {
+            return _body_sums[12 * k + q];
+        };
         for ( std::size_t k = 0; k < _bodies.size(); ++k )
             for ( int q = 0; q < 3; ++q )
             {
@@ -1327,11 +1399,6 @@ class PcisphSolver
         // several times too large: measured, the film under a sinking box kicked the box off the
         // floor at up to 4 m/s; with the floor it lands (docs/SOLVER.md, "Pressure update").
         const Scalar kk_floor = Scalar( 0.5 ) * c.v0 * c.v0 * _stiffness_sum;
-        if ( c.extrapolate )
-        {
-            Kokkos::deep_copy( _space, _pb_weight, Scalar( 0 ) );
-            Kokkos::deep_copy( _space, _pb_head, Scalar( 0 ) );
-        }
         Kokkos::parallel_for(
             "pfsph::PcisphSolver::compute_non_pressure", fluid_range(),
             KOKKOS_LAMBDA( const int i ) PFSPH_INLINE_CALLS {
@@ -1384,15 +1451,6 @@ class PcisphSolver
                     gf += g * c.vb( b );
                     if ( local_gamma )
                         virial += dot( d, g ) * c.vb( b );
-                    if ( c.extrapolate )
-                    {
-                        // Weights of the wall pressure extrapolation at the start positions
-                        // (fixed during the correction): sum_f W_bf and the hydrostatic part
-                        // g . sum_f rho_f (x_b - x_f) W_bf (static walls).
-                        const Scalar wib = c.w.value( r );
-                        pfsph::atomic_add( &c.pb_weight( b ), wib );
-                        pfsph::atomic_add( &c.pb_head( b ), -rho_i * dot( c.gravity, d ) * wib );
-                    }
                     if ( visc_b > Scalar( 0 ) )
                         a += c.viscous_wall_term( g, d, r, vi, b, visc_b, eps );
                 } );
@@ -1422,16 +1480,26 @@ class PcisphSolver
             } );
         if ( c.extrapolate )
         {
-            auto weight = _pb_weight;
-            auto head = _pb_head;
+            // Weights of the wall pressure extrapolation at the start positions (fixed during
+            // the correction), gathered by each solid particle in the fluid's cell order:
+            // 1 / sum_f W_bf and the hydrostatic part g . sum_f rho_f (x_b - x_f) W_bf over it.
+            const auto weight = _pb_weight;
+            const auto head = _pb_head;
+            const Scalar r2_small = c.h * c.h;
             Kokkos::parallel_for(
-                "pfsph::PcisphSolver::normalise_solid_pressure_weights",
+                "pfsph::PcisphSolver::solid_pressure_weights",
                 Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
-                KOKKOS_LAMBDA( const int b ) {
-                    const Scalar wsum = weight( b );
+                KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
+                    Scalar wsum = Scalar( 0 ), hsum = Scalar( 0 );
+                    c.for_fluid_around(
+                        c.xb( b ), r2_small, [&]( const int i, const vec_type& d, const Scalar ) {
+                            const Scalar wib = c.w.value( norm( d ) );
+                            wsum += wib;
+                            hsum += -c.rest_density( c.phase( i ) ) * dot( c.gravity, d ) * wib;
+                        } );
                     const Scalar inv = wsum > Scalar( 0 ) ? Scalar( 1 ) / wsum : Scalar( 0 );
                     weight( b ) = inv;
-                    head( b ) *= inv;
+                    head( b ) = hsum * inv;
                 } );
         }
     }
@@ -1445,36 +1513,30 @@ class PcisphSolver
 
     //! WallVelocity::extrapolated: u_b = 2 v_b - sum_f v_f W_bf / sum_f W_bf over the fluid
     //! within h of each solid particle b (v_b its own velocity; u_b = v_b without fluid near),
-    //! at the step's start, by a scatter from the fluid's solid rows.
+    //! at the step's start, gathered by each solid particle in the fluid's cell order.
     void extrapolate_wall_velocity()
     {
         ScopedRegion region( "pfsph::PcisphSolver::extrapolate_wall_velocity" );
-        const int ns = _solid.count;
-        Kokkos::deep_copy( _space, _wall_velocity, vec_type::zero() );
-        Kokkos::deep_copy( _space, _wall_weight, Scalar( 0 ) );
         const Context c = context();
-        auto sum = _wall_velocity;
-        auto weight = _wall_weight;
-        Kokkos::parallel_for(
-            "pfsph::PcisphSolver::gather_wall_velocity", fluid_range(),
-            KOKKOS_LAMBDA( const int i ) {
-                const vec_type xi = c.x( i );
-                const vec_type vi = c.v( i );
-                c.solid_rows.for_near_slots( i, [&]( const int, const int b ) {
-                    const Scalar w = c.w.value( norm( xi - c.xb( b ) ) );
-                    pfsph::atomic_add( &weight( b ), w );
-                    for ( int d = 0; d < Dim; ++d )
-                        pfsph::atomic_add( &sum( b )[d], w * vi[d] );
-                } );
-            } );
         const bool moving = moves_solids();
-        auto own = _solid_velocity;
+        const auto own = _solid_velocity;
+        const auto out = _wall_velocity;
+        const Scalar r2_small = c.h * c.h;
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::mirror_wall_velocity",
-            Kokkos::RangePolicy<execution_space>( _space, 0, ns ), KOKKOS_LAMBDA( const int b ) {
+            "pfsph::PcisphSolver::extrapolate_wall_velocity",
+            Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+            KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
+                vec_type sum = vec_type::zero();
+                Scalar weight = Scalar( 0 );
+                c.for_fluid_around( c.xb( b ), r2_small,
+                                    [&]( const int i, const vec_type& d, const Scalar ) {
+                                        const Scalar w = c.w.value( norm( d ) );
+                                        weight += w;
+                                        sum += c.v( i ) * w;
+                                    } );
                 const vec_type vb = moving ? own( b ) : vec_type::zero();
-                const Scalar w = weight( b );
-                sum( b ) = w > Scalar( 0 ) ? vb * Scalar( 2 ) - sum( b ) * ( Scalar( 1 ) / w ) : vb;
+                out( b ) =
+                    weight > Scalar( 0 ) ? vb * Scalar( 2 ) - sum * ( Scalar( 1 ) / weight ) : vb;
             } );
     }
 
@@ -1513,8 +1575,6 @@ class PcisphSolver
         const bool per_iteration =
             Force::enabled && _config.evaluation == InteractionEvaluation::per_iteration;
         const loop_view loop = _loop;
-        if ( c.extrapolate )
-            Kokkos::deep_copy( _space, _pb_sum, Scalar( 0 ) );
         Kokkos::parallel_reduce(
             "pfsph::PcisphSolver::correct_density", fluid_range_ordered(),
             KOKKOS_LAMBDA( const int i, Scalar& err_sum ) PFSPH_INLINE_CALLS {
@@ -1546,20 +1606,32 @@ class PcisphSolver
                     const Scalar p = c.p( i ) + gain * err / d;
                     c.p( i ) = p > Scalar( 0 ) ? p : Scalar( 0 );
                 }
-                if ( c.extrapolate )
-                {
-                    // The fluid's share of the extrapolated solid pressure, weights at the
-                    // start positions (those of the pressure force).
-                    const Scalar pi_ = c.p( i );
-                    const vec_type x0 = c.x( i );
-                    c.solid_rows.for_near( i, [&]( const int b ) {
-                        pfsph::atomic_add( &c.pb_sum( b ),
-                                           pi_ * c.w.value( norm( x0 - c.xb( b ) ) ) );
-                    } );
-                }
                 err_sum += err > Scalar( 0 ) ? err : Scalar( 0 );
             },
             Kokkos::Sum<Scalar, memory_space>( loop_slot( slot, 0 ) ) );
+        if ( c.extrapolate )
+        {
+            // The extrapolated solid pressure's sum_f p_f W_bf at the new pressures, weights at
+            // the start positions (those of the pressure force), gathered by each solid
+            // particle with fluid near it (1 / sum_f W_bf > 0) in the fluid's cell order.
+            const auto sum = _pb_sum;
+            const auto weight = _pb_weight;
+            const Scalar r2_small = c.h * c.h;
+            Kokkos::parallel_for(
+                "pfsph::PcisphSolver::solid_pressure_sums",
+                Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+                KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
+                    if ( loop_limited( loop, slot, push_limit2 ) )
+                        return;
+                    Scalar s = Scalar( 0 );
+                    if ( weight( b ) > Scalar( 0 ) )
+                        c.for_fluid_around( c.xb( b ), r2_small,
+                                            [&]( const int i, const vec_type& d, const Scalar ) {
+                                                s += c.p( i ) * c.w.value( norm( d ) );
+                                            } );
+                    sum( b ) = s;
+                } );
+        }
     }
 
     //! Pressure acceleration (Eq. 4 in number-density form, Akinci boundary term) with kernel
@@ -1910,6 +1982,8 @@ class PcisphSolver
         c.normal = _normal;
         c.solid_velocities = moves_solids() || extrapolates_wall_velocity();
         c.solid_velocity = extrapolates_wall_velocity() ? _wall_velocity : _solid_velocity;
+        c.grid = _grid;
+        c.fluid_offsets = _fluid_bins.offsets();
         return c;
     }
 
@@ -2144,7 +2218,6 @@ class PcisphSolver
     vector_view _solid_velocity;
     //! WallVelocity::extrapolated (empty otherwise): the mirrored velocity, the weights
     vector_view _wall_velocity;
-    scalar_view _wall_weight;
     pose_view _poses;
     std::vector<FloatingBodyState> _bodies; //!< PcisphConfig::floating_bodies' states
     scalar_view _body_particle_mass; //!< per phase: a floating body's mass per particle, else 0
@@ -2164,8 +2237,7 @@ class PcisphSolver
     load_view _body_load; //!< per solid: the fluid's force on it (bodies only)
     //! Per body: its fluid force and torque, contact force and torque (12 doubles); per phase:
     //! the body it is, or -1 (bodies only)
-    Kokkos::View<double* [12], Kokkos::LayoutRight, memory_space> _body_sums;
-    typename decltype( _body_sums )::HostMirror _body_sums_host; //!< allocated with the view
+    std::vector<double> _body_sums; //!< per body: fluid force, torque, contact force, torque
     index_view _body_of_phase;
     typename pose_view::HostMirror _poses_host;
     std::vector<double> _motion_radius; //!< per motion: farthest particle from a rotation's pivot
