@@ -279,11 +279,19 @@ TEST( SurfaceTension, SheetOneParticleThickWithFilter )
     sheet_stays_finite<pfsph::AnisotropicFilter>();
 }
 
-// A long run: 10^4 steps of a coarse drop (12 x 12 particles, R = 6.8 dx; 10^5 steps are too
-// long for CI) without blow-up, particle loss or drift of the centre of mass. Without the
-// filter the pair forces are antisymmetric, so the centre of mass moves only by round-off.
+// A long run: 10^5 steps of a coarse drop (12 x 12 particles, R = 6.8 dx) without blow-up,
+// particle loss, drift of the centre of mass, of its size (radius of gyration from step 10^4
+// to the end) or clustering. Without the filter the pair forces are antisymmetric, so the
+// centre of mass moves only by round-off. On one host thread where Kokkos has Serial: the
+// 144 particles' steps cost the threads' wake-ups more than their work (measured on the 2-core
+// machine: 59 s of CPU for the 10^5 steps on two OpenMP threads).
 TEST( SurfaceTension, LongDropRunWithoutDrift )
 {
+#ifdef KOKKOS_ENABLE_SERIAL
+    using space = Kokkos::Serial;
+#else
+    using space = exec;
+#endif
     const int n = 12;
     const double R = n * kDx / std::sqrt( pfsph::pi<double> );
     const double c =
@@ -291,7 +299,8 @@ TEST( SurfaceTension, LongDropRunWithoutDrift )
     auto cfg = drop_config( R, c, 0.1 );
     pfsph::CoefficientMatrix cm( 1 );
     cm.set( 0, 0, c );
-    Solver2<pfsph::CosineForce> solver( cfg, { { "liquid", true, kRho } }, cm );
+    pfsph::PcisphSolver<2, double, space, pfsph::CubicSpline, pfsph::CosineForce> solver(
+        cfg, { { "liquid", true, kRho } }, cm );
     auto x = square( n );
     for ( auto& p : x )
         p[0] += 0.3 * kDx; // off the origin, no symmetry to lean on
@@ -304,21 +313,42 @@ TEST( SurfaceTension, LongDropRunWithoutDrift )
             m += p * ( 1.0 / s.x.size() );
         return m;
     };
+    // the radius of gyration and the closest pair
+    auto shape = [&]() {
+        const auto s = st::snapshot( solver );
+        const V2 m = com();
+        double sum = 0, closest = 1e30;
+        for ( std::size_t i = 0; i < s.x.size(); ++i )
+        {
+            sum += pfsph::squared_norm( s.x[i] - m );
+            for ( std::size_t j = 0; j < i; ++j )
+                closest = std::min( closest, pfsph::squared_norm( s.x[i] - s.x[j] ) );
+        }
+        return std::make_pair( std::sqrt( sum / s.x.size() ), std::sqrt( closest ) );
+    };
     const V2 c0 = com();
-    double vmax = 0;
-    for ( int s = 0; s < 10000; ++s )
+    double vmax = 0, gyration = 0;
+    const int steps = 100000;
+    for ( int s = 0; s < steps; ++s )
     {
         const auto r = solver.step();
         ASSERT_EQ( r.status, pfsph::StepReport::Status::ok ) << "step " << s;
-        if ( s > 5000 )
+        if ( s > steps / 2 )
             vmax = std::max( vmax, r.max_speed );
+        if ( s + 1 == steps / 10 )
+            gyration = shape().first;
     }
     const V2 c1 = com();
     const double drift = std::sqrt( pfsph::squared_norm( c1 - c0 ) );
+    const auto [gyration_end, closest] = shape();
     std::printf( "long run: %d steps, t = %.3g s, centre of mass drift %.3g dx, max speed in the "
-                 "second half %.3g uc\n",
-                 10000, solver.time(), drift / kDx, vmax / std::sqrt( kSigma / ( kRho * R ) ) );
+                 "second half %.3g uc, radius of gyration %.5f -> %.5f dx (steps %d -> %d), "
+                 "closest pair %.3f dx\n",
+                 steps, solver.time(), drift / kDx, vmax / std::sqrt( kSigma / ( kRho * R ) ),
+                 gyration / kDx, gyration_end / kDx, steps / 10, steps, closest / kDx );
     EXPECT_EQ( solver.fluid().count, n * n );
     EXPECT_LT( drift, 1e-6 * kDx );
     EXPECT_LT( vmax, 0.2 * std::sqrt( kSigma / ( kRho * R ) ) );
+    EXPECT_NEAR( gyration_end / gyration, 1.0, 0.01 );
+    EXPECT_GT( closest, 0.5 * kDx );
 }
