@@ -2,7 +2,7 @@
 //! \file bench_common.hpp
 //! Shared parts of the benchmark programs (host code only; every parallel loop runs inside the
 //! solver): command line, machine description, memory accounting, lattice scenes, the timing
-//! loop with its pair-visit count, the Martin-Moyce table, and table/CSV/JSON output.
+//! loop with its pair-visit count, and table/CSV/JSON output.
 //! See docs/BENCHMARKS.md for what each number means.
 
 #include <pfsph/pfsph.hpp>
@@ -813,33 +813,6 @@ void describe_solver( const Solver& s, CaseResult& r )
                    : s.config().evaluation == pfsph::InteractionEvaluation::per_iteration
                        ? "per_iteration"
                        : "once_per_step";
-}
-
-// ---------------------------------------------------------------------------------------------
-// Martin & Moyce (1952): surge front Z = x_front / a against T = t sqrt(2 g / a).
-// ---------------------------------------------------------------------------------------------
-
-inline const std::vector<std::pair<double, double>>& martin_moyce()
-{
-    static const std::vector<std::pair<double, double>> table = {
-        { 0.41, 1.11 }, { 0.84, 1.22 }, { 1.19, 1.44 }, { 1.43, 1.67 }, { 1.63, 1.89 },
-        { 1.83, 2.11 }, { 1.98, 2.33 }, { 2.20, 2.56 }, { 2.32, 2.78 }, { 2.51, 3.00 },
-        { 2.65, 3.22 }, { 2.83, 3.44 }, { 2.98, 3.67 } };
-    return table;
-}
-
-//! Linear interpolation in the table; (T = 0, Z = 1) is prepended, beyond 2.98 it extrapolates
-//! the last segment.
-inline double martin_moyce_front( double T )
-{
-    std::vector<std::pair<double, double>> t = martin_moyce();
-    t.insert( t.begin(), { 0.0, 1.0 } );
-    std::size_t k = 1;
-    while ( k + 1 < t.size() && t[k].first < T )
-        ++k;
-    const auto& a = t[k - 1];
-    const auto& b = t[k];
-    return a.second + ( b.second - a.second ) * ( T - a.first ) / ( b.first - a.first );
 }
 
 // ---------------------------------------------------------------------------------------------

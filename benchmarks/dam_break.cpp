@@ -14,6 +14,7 @@
 //! The fluid count N sets the lattice: a / dx = n with N = 2 n^2 (2D) or 2 n^3 (3D).
 //! See docs/BENCHMARKS.md.
 
+#include "../examples/martin_moyce.hpp"
 #include "bench_common.hpp"
 
 #include <pfsph/models/calibration.hpp>
@@ -233,12 +234,12 @@ void accuracy_run( Solver& s, const DamOptions& o, CaseResult& r )
         if ( marks[k] <= o.t_end + 1e-12 )
         {
             r.extra_names.push_back( "Z_T" + fixed( marks[k], 1 ) );
-            r.extra.emplace_back( z_at[k], martin_moyce_front( marks[k] ) );
+            r.extra.emplace_back( z_at[k], martin_moyce::front( marks[k] ) );
         }
     // Relative deviations at the table's points up to t_end (Z interpolated in the run).
     double sq = 0, sum = 0, worst = 0;
     int count = 0;
-    for ( const auto& p : martin_moyce() )
+    for ( const auto& p : martin_moyce::front_table() )
     {
         if ( p.first > T_prev )
             break;

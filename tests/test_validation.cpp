@@ -2,6 +2,7 @@
 // hydrostatic tank (2D and 3D) and the Martin & Moyce dam break (2D, without and with water's
 // surface tension); and of moving solids: a piston wave maker against linear wave-maker theory
 // (Biesel).
+#include "../examples/martin_moyce.hpp"
 #include "../examples/wave_flume.hpp"
 
 #include <pfsph/models/calibration.hpp>
@@ -347,20 +348,19 @@ TEST( HydrostaticTank2D, NoDriftOverTenThousandSteps )
 template <class Solver>
 double martin_moyce_deviation( Solver& solver, double a, double dx, double& worst )
 {
-    const double t_ref[] = { 0.41, 0.84, 1.19, 1.43, 1.63, 1.83, 1.98,
-                             2.20, 2.32, 2.51, 2.65, 2.83, 2.98 };
-    const double z_ref[] = { 1.11, 1.22, 1.44, 1.67, 1.89, 2.11, 2.33,
-                             2.56, 2.78, 3.00, 3.22, 3.44, 3.67 };
+    const auto& table = martin_moyce::front_table();
     const double t_scale = std::sqrt( 2 * 9.81 / a );
     double sum = 0;
     worst = 0;
-    for ( int k = 0; k < 13; )
+    const int points = static_cast<int>( table.size() );
+    for ( int k = 0; k < points; )
     {
         const StepReport r = solver.step();
         EXPECT_EQ( r.status, StepReport::Status::ok ) << "t = " << solver.time();
         if ( r.status != StepReport::Status::ok )
             return 1.0;
-        if ( solver.time() * t_scale < t_ref[k] )
+        const auto [t_ref, z_ref] = table[k];
+        if ( solver.time() * t_scale < t_ref )
             continue;
         auto x = to_host( solver.fluid().x );
         double front = 0;
@@ -368,15 +368,15 @@ double martin_moyce_deviation( Solver& solver, double a, double dx, double& wors
             if ( x( i )[1] < 0.1 * a )
                 front = std::max( front, double( x( i )[0] ) );
         const double z = ( front + dx / 2 ) / a;
-        const double deviation = ( z - z_ref[k] ) / z_ref[k];
+        const double deviation = ( z - z_ref ) / z_ref;
         std::printf( "[dam break] T %.2f Z %.3f (Martin-Moyce %.2f) %+.3f\n",
-                     solver.time() * t_scale, z, z_ref[k], deviation );
+                     solver.time() * t_scale, z, z_ref, deviation );
         sum += std::fabs( deviation );
         worst = std::max( worst, std::fabs( deviation ) );
         ++k;
     }
     EXPECT_EQ( solver.removed_total(), 0 );
-    return sum / 13;
+    return sum / points;
 }
 
 //! The dam break's column, tank and viscous settings for a column of width a: the Reynolds
