@@ -200,6 +200,13 @@ class PcisphSolver
             } );
         }
 
+        //! for_fluid_around(x_b, h^2, f): the fluid within h of solid particle b.
+        template <class F>
+        KOKKOS_INLINE_FUNCTION void for_fluid_near( const int b, F&& f ) const
+        {
+            for_fluid_around( xb( b ), h * h, f );
+        }
+
         //! Total acceleration of fluid particle i in the current iteration.
         KOKKOS_INLINE_FUNCTION vec_type acceleration( const int i ) const
         {
@@ -858,8 +865,7 @@ class PcisphSolver
         const Scalar r2_small = c.h * c.h;
         const Scalar r2_large = c.H * c.H;
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::measure_body_loads",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+            "pfsph::PcisphSolver::measure_body_loads", solid_range(),
             KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
                 double sum[Dim];
                 for ( int d = 0; d < Dim; ++d )
@@ -955,7 +961,7 @@ class PcisphSolver
         const auto stick = _contact_stick;
         const auto normal = _contact_normal;
         const auto flag = _contact_flag;
-        const auto range = Kokkos::RangePolicy<execution_space>( _space, 0, ns );
+        const auto range = solid_range();
         // The outward normals of the solid particles that body particles touch (and of those
         // body particles): -grad of the coverage by their own phase, zero for a buried particle.
         Kokkos::deep_copy( _space, flag, 0 );
@@ -1485,18 +1491,15 @@ class PcisphSolver
             // 1 / sum_f W_bf and the hydrostatic part g . sum_f rho_f (x_b - x_f) W_bf over it.
             const auto weight = _pb_weight;
             const auto head = _pb_head;
-            const Scalar r2_small = c.h * c.h;
             Kokkos::parallel_for(
-                "pfsph::PcisphSolver::solid_pressure_weights",
-                Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+                "pfsph::PcisphSolver::solid_pressure_weights", solid_range(),
                 KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
                     Scalar wsum = Scalar( 0 ), hsum = Scalar( 0 );
-                    c.for_fluid_around(
-                        c.xb( b ), r2_small, [&]( const int i, const vec_type& d, const Scalar ) {
-                            const Scalar wib = c.w.value( norm( d ) );
-                            wsum += wib;
-                            hsum += -c.rest_density( c.phase( i ) ) * dot( c.gravity, d ) * wib;
-                        } );
+                    c.for_fluid_near( b, [&]( const int i, const vec_type& d, const Scalar ) {
+                        const Scalar wib = c.w.value( norm( d ) );
+                        wsum += wib;
+                        hsum += -c.rest_density( c.phase( i ) ) * dot( c.gravity, d ) * wib;
+                    } );
                     const Scalar inv = wsum > Scalar( 0 ) ? Scalar( 1 ) / wsum : Scalar( 0 );
                     weight( b ) = inv;
                     head( b ) = hsum * inv;
@@ -1521,19 +1524,16 @@ class PcisphSolver
         const bool moving = moves_solids();
         const auto own = _solid_velocity;
         const auto out = _wall_velocity;
-        const Scalar r2_small = c.h * c.h;
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::extrapolate_wall_velocity",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+            "pfsph::PcisphSolver::extrapolate_wall_velocity", solid_range(),
             KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
                 vec_type sum = vec_type::zero();
                 Scalar weight = Scalar( 0 );
-                c.for_fluid_around( c.xb( b ), r2_small,
-                                    [&]( const int i, const vec_type& d, const Scalar ) {
-                                        const Scalar w = c.w.value( norm( d ) );
-                                        weight += w;
-                                        sum += c.v( i ) * w;
-                                    } );
+                c.for_fluid_near( b, [&]( const int i, const vec_type& d, const Scalar ) {
+                    const Scalar w = c.w.value( norm( d ) );
+                    weight += w;
+                    sum += c.v( i ) * w;
+                } );
                 const vec_type vb = moving ? own( b ) : vec_type::zero();
                 out( b ) =
                     weight > Scalar( 0 ) ? vb * Scalar( 2 ) - sum * ( Scalar( 1 ) / weight ) : vb;
@@ -1616,19 +1616,16 @@ class PcisphSolver
             // particle with fluid near it (1 / sum_f W_bf > 0) in the fluid's cell order.
             const auto sum = _pb_sum;
             const auto weight = _pb_weight;
-            const Scalar r2_small = c.h * c.h;
             Kokkos::parallel_for(
-                "pfsph::PcisphSolver::solid_pressure_sums",
-                Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+                "pfsph::PcisphSolver::solid_pressure_sums", solid_range(),
                 KOKKOS_LAMBDA( const int b ) PFSPH_INLINE_CALLS {
                     if ( loop_limited( loop, slot, push_limit2 ) )
                         return;
                     Scalar s = Scalar( 0 );
                     if ( weight( b ) > Scalar( 0 ) )
-                        c.for_fluid_around( c.xb( b ), r2_small,
-                                            [&]( const int i, const vec_type& d, const Scalar ) {
-                                                s += c.p( i ) * c.w.value( norm( d ) );
-                                            } );
+                        c.for_fluid_near( b, [&]( const int i, const vec_type& d, const Scalar ) {
+                            s += c.p( i ) * c.w.value( norm( d ) );
+                        } );
                     sum( b ) = s;
                 } );
         }
@@ -1785,8 +1782,7 @@ class PcisphSolver
             return;
         }
         Kokkos::parallel_for(
-            "pfsph::PcisphSolver::compute_solid_volumes",
-            Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count ),
+            "pfsph::PcisphSolver::compute_solid_volumes", solid_range(),
             KOKKOS_LAMBDA( const int b ) {
                 const vec_type xi = xb( b );
                 Scalar sum = Scalar( 0 );
@@ -1939,6 +1935,13 @@ class PcisphSolver
     Kokkos::RangePolicy<execution_space> fluid_range_ordered() const
     {
         return Kokkos::RangePolicy<execution_space>( _space, 0, _fluid.count );
+    }
+
+    //! The solid particles' range, split statically (a reduction over it, the bodies' sums,
+    //! then adds its partial sums in the same order in every run).
+    Kokkos::RangePolicy<execution_space> solid_range() const
+    {
+        return Kokkos::RangePolicy<execution_space>( _space, 0, _solid.count );
     }
 
     Context context() const
