@@ -1353,10 +1353,10 @@ TYPED_TEST( MotionTest, FluidCoupledRunIsBitIdentical )
             return out;
         };
         std::printf( "[ floating ] %d threads\n", exec().concurrency() );
-        for ( const bool sinking : { false, true } )
+        for ( const bool on_floor : { false, true } )
         {
-            const double density = sinking ? 2000 : 500, cy = sinking ? 10.0 : 30;
-            const double tilt = sinking ? 0.0 : 10 * M_PI / 180, mu = sinking ? 0.5 : 0.0;
+            const double density = on_floor ? 2000 : 500, cy = on_floor ? 10.0 : 30;
+            const double tilt = on_floor ? 0.0 : 10 * M_PI / 180, mu = on_floor ? 0.5 : 0.0;
             const Record a = run( density, cy, tilt, mu ), b = run( density, cy, tilt, mu );
             ASSERT_EQ( a.body.size(), b.body.size() );
             ASSERT_EQ( a.x.size(), b.x.size() );
@@ -1367,13 +1367,13 @@ TYPED_TEST( MotionTest, FluidCoupledRunIsBitIdentical )
                 fluid_differs += a.x[i][0] != b.x[i][0] || a.x[i][1] != b.x[i][1] ? 1 : 0;
             std::printf( "[ floating ] %s: %zu steps, body values differing %zu of %zu, fluid "
                          "positions %zu of %zu, largest contact force %.3g N\n",
-                         sinking ? "heavy box on the floor" : "tall box capsizing",
+                         on_floor ? "heavy box on the floor" : "tall box capsizing",
                          a.body.size() / 15, body_differs, a.body.size(), fluid_differs, a.x.size(),
                          a.contact );
             EXPECT_EQ( body_differs, 0u );
             EXPECT_EQ( fluid_differs, 0u );
-            if ( sinking )
-                EXPECT_GT( a.contact, 0.0 ); // it reached the floor
+            if ( on_floor )
+                EXPECT_GT( a.contact, 0.0 ); // it presses on the floor
         }
     }
 }
