@@ -1373,7 +1373,9 @@ TYPED_TEST( MotionTest, FluidCoupledRunIsBitIdentical )
             EXPECT_EQ( body_differs, 0u );
             EXPECT_EQ( fluid_differs, 0u );
             if ( on_floor )
+            {
                 EXPECT_GT( a.contact, 0.0 ); // it presses on the floor
+            }
         }
     }
 }

@@ -939,7 +939,6 @@ class PcisphSolver
     void measure_contact_loads( const Scalar dt )
     {
         ScopedRegion region( "pfsph::PcisphSolver::measure_contact_loads" );
-        const int ns = _solid.count;
         const GridGeometry<Dim, Scalar> grid = _solid_bins.geometry();
         const auto offsets = _solid_bins.offsets();
         const auto xs = _solid.x;
